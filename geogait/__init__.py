@@ -1,0 +1,38 @@
+"""geogait: exact geometric gait design for sprawled quadrupeds.
+
+A reference implementation of Prasad, Hatton and Jayaram, "Geometrically
+modulable gait design for quadrupeds" (IEEE RA-L 2024, arXiv 2308.14357).
+
+>>> import geogait as gg
+>>> quad = gg.rigid_quadruped()
+>>> quad.stance(1, 3).name
+'S13'
+"""
+
+from . import errors, flows, se2, stance, systems
+from .errors import (
+    DataFileError,
+    GeogaitError,
+    InputRangeError,
+    LevelSetError,
+    RecordingError,
+    ShapeInputError,
+    SingularShapeError,
+    SwingLimitError,
+    UnknownLegError,
+)
+from .flows import LevelCurve, flow, integrate_stance, reference_point
+from .stance import CriticalPoint, StancePair
+from .systems import GAIT_PAIRS, Leg, System, four_bar, rigid_quadruped, sprawled_quadruped
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "errors", "flows", "se2", "stance", "systems",
+    "GeogaitError", "ShapeInputError", "UnknownLegError", "SwingLimitError",
+    "SingularShapeError", "LevelSetError", "InputRangeError", "RecordingError", "DataFileError",
+    "LevelCurve", "flow", "integrate_stance", "reference_point",
+    "CriticalPoint", "StancePair",
+    "GAIT_PAIRS", "Leg", "System", "four_bar", "rigid_quadruped", "sprawled_quadruped",
+    "__version__",
+]

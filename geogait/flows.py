@@ -1,0 +1,385 @@
+r"""Flows along the unit field ``DeltaAlpha_F``, level curves of ``F``, and exact stance motion.
+
+The flow :math:`\Phi^t` solves :math:`\dot\alpha = \Delta\alpha_F(\alpha)`; the field
+has unit speed, so the flow time ``t`` is arc length in shape space (CONVENTIONS
+section 5).  Three tools:
+
+* :func:`flow` -- one tight-tolerance ODE solve (DOP853, ``rtol = atol = 1e-12``) followed
+  by a Newton projection back onto the level set; accurate to about ``1e-11``.
+* :class:`LevelCurve` -- the closed level curve through a shape, solved once and then
+  evaluated at any arc lengths at once (vectorised), with its period.
+* :func:`integrate_stance` -- the body motion of a stance by integrating
+  ``xi = -A alpha_dot`` on SE(2) together with the shape.  It is the independent
+  cross-check of the closed form :meth:`geogait.stance.StancePair.stance_displacement`.
+
+>>> import geogait as gg
+>>> s = gg.rigid_quadruped().stance(1, 3)
+>>> a1 = s.flow([0.0, 0.0], 0.8)
+>>> float(abs(s.F(a1) - s.F([0.0, 0.0]))) < 1e-12
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from . import se2
+from ._arrays import as_last, finite
+from .errors import SingularShapeError, SwingLimitError
+
+__all__ = ["flow", "LevelCurve", "integrate_stance", "reference_point", "project_to_level"]
+
+RTOL = 1e-12
+ATOL = 1e-12
+_SING_EVENT = 1e-6  # |grad F| at which a flow is declared to run into a singular shape
+
+
+def project_to_level(stance, alpha, F0, steps: int = 3) -> np.ndarray:
+    """Newton-project shapes ``alpha (..., 2)`` along ``grad F`` onto the level ``F = F0``."""
+    a = np.array(alpha, dtype=float)
+    for _ in range(steps):
+        g = stance.grad_F(a)
+        r = stance.F(a) - F0
+        a = a - (r / np.einsum("...k,...k->...", g, g))[..., None] * g
+    return a
+
+
+def _sing_event(stance):
+    def ev(_t, y):
+        return np.linalg.norm(stance.grad_F(y[:2])) - _SING_EVENT
+
+    ev.terminal = True
+    return ev
+
+
+def _raise_singular(stance, alpha0, y):
+    raise SingularShapeError(
+        f"the flow of {stance.name} from {np.array2string(np.asarray(alpha0), precision=6)} runs "
+        f"into the singular shape near {np.array2string(y[:2], precision=6)} (a critical point of F, "
+        "where every limb motion slips). Shorten the flow time or start on another level set."
+    )
+
+
+def flow(stance, alpha0, t, project: bool = True) -> np.ndarray:
+    r"""Flow ``alpha0`` along ``DeltaAlpha_F`` for signed arc length ``t``: :math:`\Phi^t(\alpha_0)`.
+
+    Parameters
+    ----------
+    stance : StancePair
+    alpha0 : array, shape (2,)
+        Start shape (not singular).
+    t : float or array, shape (n,)
+        Signed flow times; negative flows against the field.
+
+    Returns
+    -------
+    alpha : array, shape (2,) or (n, 2)
+
+    Raises
+    ------
+    SingularShapeError
+        If ``alpha0`` is singular or the flow runs into a singular shape.
+
+    >>> import geogait as gg
+    >>> s = gg.rigid_quadruped().stance(1, 3)
+    >>> a = s.flow([0.0, 0.0], [0.5, -0.5])
+    >>> np.allclose(s.flow(a[0], -0.5), [0.0, 0.0], atol=1e-10)
+    True
+    """
+    a0 = as_last(alpha0, 2, "alpha0")
+    if a0.shape != (2,):
+        return np.stack([flow(stance, a, t, project) for a in a0.reshape(-1, 2)]).reshape(
+            a0.shape[:-1] + np.shape(t) + (2,)
+        )
+    stance.flow_field(a0)  # raises at a singular start
+    ts = finite(t, "t")
+    scalar = ts.ndim == 0
+    ts = np.atleast_1d(ts)
+    out = np.empty(ts.shape + (2,))
+    F0 = stance.F(a0)
+    for sign in (1.0, -1.0):
+        sel = (ts * sign) > 0
+        if not np.any(sel):
+            continue
+        T = float(np.max(np.abs(ts[sel])))
+        sol = solve_ivp(
+            lambda _s, y: sign * stance.flow_field(y, on_singular="nan"),
+            (0.0, T),
+            a0,
+            method="DOP853",
+            rtol=RTOL,
+            atol=ATOL,
+            dense_output=True,
+            events=_sing_event(stance),
+        )
+        if sol.status == 1:
+            _raise_singular(stance, a0, sol.y_events[0][0])
+        out[sel] = sol.sol(np.abs(ts[sel])).T
+    out[ts == 0] = a0
+    if project:
+        out = project_to_level(stance, out, F0)
+    return out[0] if scalar else out
+
+
+class LevelCurve:
+    """The level curve of ``F`` through a shape, parametrised by signed arc length.
+
+    Solved once (DOP853, ``rtol = atol = 1e-12``) around one full period; evaluating
+    it at any number of arc lengths is then vectorised, and each point is projected
+    back onto the level set.  ``curve(0) == alpha0``, and ``curve(s)`` equals
+    ``flow(stance, alpha0, s)`` to about ``1e-11``.
+
+    Parameters
+    ----------
+    stance : StancePair
+    alpha0 : array, shape (2,)
+
+    Attributes
+    ----------
+    period : float
+        Arc length of the closed curve.
+    F0 : float
+        The level.
+    window : (float, float)
+        The arc-length interval ``(s_lo, s_hi)`` around 0 on which the curve stays
+        inside the swing window (``(-inf, inf)`` if it never leaves; ``(0, 0)`` if
+        ``alpha0`` is outside).
+
+    >>> import geogait as gg
+    >>> c = gg.four_bar().stance(1, 2).level_set([0.5, 0.5])
+    >>> bool(np.allclose(c(c.period), [0.5, 0.5], atol=1e-10))
+    True
+    """
+
+    def __init__(self, stance, alpha0):
+        a0 = as_last(alpha0, 2, "alpha0")
+        if a0.shape != (2,):
+            raise ValueError("LevelCurve needs one start shape, shaped (2,)")
+        tau0 = stance.flow_field(a0)  # raises at a singular start
+        self.stance, self.alpha0, self.F0 = stance, a0.copy(), float(stance.F(a0))
+
+        def closure(_s, y):
+            return se2.wrap(y[:2] - a0) @ tau0
+
+        closure.direction = 1.0
+        sing = _sing_event(stance)
+        rhs = lambda _s, y: stance.flow_field(y, on_singular="nan")  # noqa: E731
+        y, s0, segments, period = a0.copy(), 0.0, [], None
+        while period is None:
+            if s0 > 400:
+                raise SingularShapeError(
+                    f"the level curve of {stance.name} through {a0} did not close within arc "
+                    "length 400; it is probably a separatrix through a saddle of F."
+                )
+            sol = solve_ivp(rhs, (s0, s0 + 20.0), y, method="DOP853", rtol=RTOL, atol=ATOL,
+                            dense_output=True, events=[closure, sing])
+            if sol.status == 1 and sol.t_events[1].size:
+                _raise_singular(stance, a0, sol.y_events[1][0])
+            segments.append(sol.sol)
+            for te, ye in zip(sol.t_events[0], sol.y_events[0]):
+                if te > 1e-6 and np.linalg.norm(se2.wrap(ye[:2] - a0)) < 1e-3:
+                    period = float(te)
+                    break
+            y, s0 = sol.y[:, -1], sol.t[-1]
+        self.period = period
+        self._segments = segments
+        self._bounds = np.array([seg.t_min for seg in segments[1:]])
+        # the lift: over one period the curve advances by `shift` (0 unless it wraps the torus)
+        end = self._raw(np.array([period]))[0]
+        self._shift = np.round((end - a0) / (2 * np.pi)) * 2 * np.pi
+        self.window = self._window()
+
+    def _raw(self, s):
+        k = np.searchsorted(self._bounds, s, side="right")
+        out = np.empty(s.shape + (2,))
+        for idx in np.unique(k):
+            m = k == idx
+            out[m] = self._segments[idx](s[m]).T
+        return out
+
+    def __call__(self, s) -> np.ndarray:
+        """Points at signed arc lengths ``s (...)`` from ``alpha0``: shape ``(..., 2)``."""
+        s = finite(s, "s")
+        n = np.floor(s / self.period)
+        r = s - n * self.period
+        pts = self._raw(r) + n[..., None] * self._shift
+        return project_to_level(self.stance, pts, self.F0)
+
+    def points(self, n: int = 400) -> np.ndarray:
+        """``n + 1`` points around one period (closed polyline), shape ``(n + 1, 2)``."""
+        return self(np.linspace(0.0, self.period, n + 1))
+
+    def _window(self):
+        st = self.stance
+        if not st.in_window(self.alpha0):
+            return (0.0, 0.0)
+        lim = st.limits()
+
+        def margin(s):
+            a = self(np.atleast_1d(s))
+            return np.min(np.concatenate([a - lim[:, 0], lim[:, 1] - a], -1), -1)
+
+        s = np.linspace(0.0, self.period, 4001)
+        m = margin(s)
+        out = np.nonzero(m < 0)[0]
+        if out.size == 0:
+            return (-np.inf, np.inf)
+        i_hi, i_lo = out[0], out[-1]
+        f = lambda x: float(margin(x)[0])  # noqa: E731
+        s_hi = brentq(f, s[i_hi - 1], s[i_hi], xtol=1e-14)
+        s_lo = brentq(f, s[i_lo], s[i_lo + 1], xtol=1e-14) - self.period
+        return (s_lo, s_hi)
+
+    def check_arc(self, s_a, s_b, what: str = "stance") -> None:
+        """Raise :class:`~geogait.errors.SwingLimitError` unless the arc ``[s_a, s_b]`` stays in the window."""
+        lo, hi = self.window
+        s_a, s_b = np.asarray(s_a, float), np.asarray(s_b, float)
+        bad = (np.minimum(s_a, s_b) < lo - 1e-12) | (np.maximum(s_a, s_b) > hi + 1e-12)
+        if np.any(bad):
+            i = np.argwhere(np.atleast_1d(bad))[0]
+            sa, sb = np.atleast_1d(s_a)[tuple(i)], np.atleast_1d(s_b)[tuple(i)]
+            raise SwingLimitError(
+                f"the {what} path of {self.stance.name} over arc lengths [{min(sa, sb):.6g}, "
+                f"{max(sa, sb):.6g}] from {np.array2string(self.alpha0, precision=6)} leaves the "
+                f"swing limits; on this level set the path must stay within [{lo:.6g}, {hi:.6g}]. "
+                "Reduce the path lengths, the scaling or the sliding input."
+            )
+
+
+def integrate_stance(stance, alpha0, t, g0=None, n_eval: int | None = None, check_window: bool = True):
+    r"""Integrate a stance: flow the shape for arc length ``t`` and reconstruct the body on SE(2).
+
+    Solves :math:`\dot\alpha = \sigma\,\Delta\alpha_F`, :math:`\xi = -A\dot\alpha`,
+    :math:`\dot g = g\,\hat\xi` (:math:`\sigma = \operatorname{sign} t`) with DOP853 at
+    ``rtol = atol = 1e-12``.  Independent of the closed form of
+    :meth:`~geogait.stance.StancePair.stance_displacement`; the two agree to 1e-9.
+
+    Parameters
+    ----------
+    stance : StancePair
+    alpha0 : array, shape (2,)
+    t : float
+        Signed arc length.
+    g0 : array, shape (3,), optional
+        Body pose at the start (identity by default).
+    n_eval : int, optional
+        Also return the path sampled at ``n_eval`` evenly spaced arc lengths.
+
+    Returns
+    -------
+    alpha_end : array, shape (2,)
+    g_end : array, shape (3,)
+        Body pose at the end; with ``g0`` the identity this is the displacement.
+    path : (s, alpha, g), only with ``n_eval``
+        Arc lengths ``(n,)``, shapes ``(n, 2)`` and poses ``(n, 3)``.
+
+    Raises
+    ------
+    SwingLimitError
+        If ``check_window`` and the path leaves the swing limits.
+    SingularShapeError
+        If the path runs into a singular shape.
+
+    >>> import geogait as gg
+    >>> s = gg.rigid_quadruped().stance(1, 3)
+    >>> a1, z = integrate_stance(s, [0.0, 0.0], -0.8)
+    >>> np.allclose(z, s.stance_displacement([0.0, 0.0], a1), atol=1e-10)
+    True
+    """
+    a0 = as_last(alpha0, 2, "alpha0")
+    t = float(finite(t, "t"))
+    g0 = np.zeros(3) if g0 is None else as_last(g0, 3, "g0")
+    if check_window:
+        stance.check_window(a0, "start shape")
+    sign = 1.0 if t >= 0 else -1.0
+    lim = stance.limits()
+
+    def rhs(_s, y):
+        ad = sign * stance.flow_field(y[:2], on_singular="nan")
+        xi = -stance.connection(y[:2]) @ ad
+        c, sn = np.cos(y[4]), np.sin(y[4])
+        return np.array([ad[0], ad[1], c * xi[0] - sn * xi[1], sn * xi[0] + c * xi[1], xi[2]])
+
+    def leave(_s, y):
+        return np.min(np.concatenate([y[:2] - lim[:, 0], lim[:, 1] - y[:2]])) + 1e-12
+
+    leave.terminal = True
+    events = [_sing_event(stance)] + ([leave] if check_window else [])
+    T = abs(t)
+    s_eval = np.linspace(0.0, T, n_eval) if n_eval else None
+    sol = solve_ivp(rhs, (0.0, T), np.r_[a0, g0], method="DOP853", rtol=RTOL, atol=ATOL,
+                    t_eval=s_eval, events=events)
+    if sol.status == 1:
+        if sol.t_events[0].size:
+            _raise_singular(stance, a0, sol.y_events[0][0])
+        raise SwingLimitError(
+            f"the stance of {stance.name} from {np.array2string(a0, precision=6)} over arc length "
+            f"{t:.6g} leaves the swing limits at arc length {sol.t_events[1][0]:.6g}; use a "
+            "shorter stance or another start shape."
+        )
+    yend = sol.y[:, -1] if s_eval is None else sol.y[:, -1]
+    a_end, g_end = yend[:2], yend[2:].copy()
+    g_end[2] = se2.wrap(g_end[2])
+    if n_eval:
+        return a_end, g_end, (sign * sol.t, sol.y[:2].T, sol.y[2:].T)
+    return a_end, g_end
+
+
+def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
+    r"""The reference shape :math:`\alpha_*`: on the theta-panel's zero contour at level ``F_level``.
+
+    Walks the level curve ``F = F_level`` (through ``near`` when ``F_level`` is
+    None), brackets every zero of the theta-panel, and returns the root inside the
+    swing window that is closest to ``near``.  For the trot pairs of the rigid
+    quadruped it returns the origin of ``B_ij`` (CONVENTIONS section 7).
+
+    Parameters
+    ----------
+    stance : StancePair
+    F_level : float, optional
+    near : array, shape (2,)
+
+    Returns
+    -------
+    alpha_star : array, shape (2,)
+
+    >>> import geogait as gg
+    >>> a = gg.rigid_quadruped().stance(1, 3).reference_point()
+    >>> np.allclose(a, 0.0, atol=1e-12)
+    True
+    """
+    near = as_last(near, 2, "near")
+    start = near.copy()
+    if F_level is not None:
+        F_level = float(finite(F_level, "F_level"))
+        start = project_to_level(stance, start, F_level, steps=30)
+        if abs(stance.F(start) - F_level) > 1e-9 * max(1.0, F_level):
+            from .errors import LevelSetError
+
+            raise LevelSetError(
+                f"{stance.name}: no shape near {near} reaches the level F = {F_level:g}; "
+                "choose a level between the extremes of F (see critical_points())."
+            )
+    if abs(stance.panel(start)[2]) < 1e-14:
+        return start
+    curve = LevelCurve(stance, start)
+    s = np.linspace(0.0, curve.period, 2001)
+    th = stance.panel(curve(s))[:, 2]
+    roots = []
+    for k in np.nonzero(np.sign(th[:-1]) * np.sign(th[1:]) <= 0)[0]:
+        f = lambda x: float(stance.panel(curve(np.array([x]))[0])[2])  # noqa: E731
+        r = brentq(f, s[k], s[k + 1], xtol=1e-15) if th[k] != 0 else s[k]
+        roots.append(curve(np.array([r]))[0])
+    if not roots:
+        from .errors import LevelSetError
+
+        raise LevelSetError(
+            f"{stance.name}: the theta-panel has no zero on the level F = {curve.F0:g}; "
+            "choose another level."
+        )
+    roots = np.array(roots)
+    inside = stance.in_window(roots)
+    pool = roots[inside] if np.any(inside) else roots
+    return pool[np.argmin(np.linalg.norm(se2.wrap(pool - near), axis=-1))]
