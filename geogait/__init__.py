@@ -9,7 +9,7 @@ modulable gait design for quadrupeds" (IEEE RA-L 2024, arXiv 2308.14357).
 'S13'
 """
 
-from . import errors, flows, se2, stance, systems
+from . import control, errors, flows, gaits, se2, stance, systems
 from .errors import (
     DataFileError,
     GeogaitError,
@@ -22,17 +22,29 @@ from .errors import (
     UnknownLegError,
 )
 from .flows import LevelCurve, flow, integrate_stance, reference_point
+from .gaits import (
+    Subgait,
+    Trajectory,
+    TwoBeatGait,
+    composite,
+    net_displacements,
+    subgait_displacements,
+    subgait_trajectory,
+    turning_radius,
+)
 from .stance import CriticalPoint, StancePair
 from .systems import GAIT_PAIRS, Leg, System, four_bar, rigid_quadruped, sprawled_quadruped
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "errors", "flows", "se2", "stance", "systems",
+    "control", "errors", "flows", "gaits", "se2", "stance", "systems",
     "GeogaitError", "ShapeInputError", "UnknownLegError", "SwingLimitError",
     "SingularShapeError", "LevelSetError", "InputRangeError", "RecordingError", "DataFileError",
     "LevelCurve", "flow", "integrate_stance", "reference_point",
     "CriticalPoint", "StancePair",
+    "Subgait", "Trajectory", "TwoBeatGait", "composite", "net_displacements",
+    "subgait_displacements", "subgait_trajectory", "turning_radius",
     "GAIT_PAIRS", "Leg", "System", "four_bar", "rigid_quadruped", "sprawled_quadruped",
     "__version__",
 ]

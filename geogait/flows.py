@@ -48,7 +48,7 @@ def project_to_level(stance, alpha, F0, steps: int = 3) -> np.ndarray:
 
 def _sing_event(stance):
     def ev(_t, y):
-        return np.linalg.norm(stance.grad_F(y[:2])) - _SING_EVENT
+        return float(np.linalg.norm(stance.grad_F(y[:2]))) - _SING_EVENT
 
     ev.terminal = True
     return ev
@@ -105,7 +105,7 @@ def flow(stance, alpha0, t, project: bool = True) -> np.ndarray:
             continue
         T = float(np.max(np.abs(ts[sel])))
         sol = solve_ivp(
-            lambda _s, y: sign * stance.flow_field(y, on_singular="nan"),
+            lambda _s, y: sign * stance.flow_field_scalar(y),
             (0.0, T),
             a0,
             method="DOP853",
@@ -165,7 +165,7 @@ class LevelCurve:
 
         closure.direction = 1.0
         sing = _sing_event(stance)
-        rhs = lambda _s, y: stance.flow_field(y, on_singular="nan")  # noqa: E731
+        rhs = lambda _s, y: stance.flow_field_scalar(y)  # noqa: E731
         y, s0, segments, period = a0.copy(), 0.0, [], None
         while period is None:
             if s0 > 400:

@@ -25,6 +25,7 @@ array([ 0.      , -0.707107,  0.      ])
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -259,6 +260,24 @@ class StancePair:
         with np.errstate(invalid="ignore", divide="ignore"):
             u = g / np.where(sing, np.nan, n)[..., None]
         return np.stack([u[..., 1], -u[..., 0]], -1)
+
+    def flow_field_scalar(self, a) -> np.ndarray:
+        """:meth:`flow_field` for one shape ``a (2,)`` in plain floats (the ODE right-hand side).
+
+        Returns NaN at a singular shape; the flows stop before reaching one.
+        """
+        (hxi, hyi, pi), Li = self.legs[0].hip, self.legs[0].length
+        (hxj, hyj, pj), Lj = self.legs[1].hip, self.legs[1].length
+        ci, si = math.cos(pi + a[0]), math.sin(pi + a[0])
+        cj, sj = math.cos(pj + a[1]), math.sin(pj + a[1])
+        dx = hxi + Li * ci - hxj - Lj * cj
+        dy = hyi + Li * si - hyj - Lj * sj
+        gi = Li * (-dx * si + dy * ci)
+        gj = -Lj * (-dx * sj + dy * cj)
+        n = math.hypot(gi, gj)
+        if n < SINGULAR_TOL:
+            return np.array([np.nan, np.nan])
+        return np.array([gj / n, -gi / n])
 
     def panel(self, alpha, on_singular: str = "raise") -> np.ndarray:
         r"""Stratified panel :math:`dz = -A\,\Delta\alpha_F`, rows ``(x, y, theta)``: shape ``(..., 3)``.

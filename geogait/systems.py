@@ -22,6 +22,7 @@ array([[ 2.,  1.],
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -132,6 +133,9 @@ class System:
     body_outline : array, shape (M, 2), optional
         Polygon of the body in the body frame, for drawing only.
 
+    Stance pairs are cached on the system (``system.stance(1, 3) is system.stance(1, 3)``),
+    so level curves solved once are reused.
+
     >>> fb = four_bar()
     >>> fb.n_legs, fb.stance(1, 2).pair
     (2, (1, 2))
@@ -180,9 +184,14 @@ class System:
         """The stance pair ``S_ij`` (legs ``i`` and ``j`` pinned); see :class:`geogait.stance.StancePair`."""
         from .stance import StancePair
 
-        return StancePair(self, int(i) if isinstance(i, (int, np.integer)) else i, j)
+        cache = self.__dict__.setdefault("_stances", {})
+        key = (i, j)
+        if key not in cache:
+            cache[key] = StancePair(self, i, j)
+        return cache[key]
 
 
+@functools.lru_cache(maxsize=None)
 def four_bar(length: float = 1.0, half_body: float = 1.0, limits=(-np.pi / 2, np.pi / 2)) -> System:
     """The Sec. II four-bar: hips at ``(half_body, 0, 0)`` and ``(-half_body, 0, pi)``.
 
@@ -235,6 +244,7 @@ def sprawled_quadruped(
     return System(legs, name, outline)
 
 
+@functools.lru_cache(maxsize=None)
 def rigid_quadruped() -> System:
     """The Sec. III-A fiducial rigid quadruped (CONVENTIONS section 3).
 

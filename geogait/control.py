@@ -1,0 +1,215 @@
+r"""Displacement fields over the input subspaces and the paper's control families (Sec. IV).
+
+* :func:`scaling_field` -- net displacement per cycle over ``(u1_a, u1_b)`` with fixed
+  slides (Fig. 6a);
+* :func:`sliding_field` -- over ``(u2_a, u2_b)`` with fixed scalings (Fig. 6d, 6e);
+* :func:`speed_gains` -- the speed-control axis ``u1_a = u1_b`` (Fig. 6b);
+* :func:`direction_gains` -- the circular gains ``a (cos delta, sin delta)`` of eq. 15 (Fig. 6c);
+* :func:`labelled_gaits` / :func:`load_gaits` -- the paper's labelled gaits 1-15 from
+  ``data/gaits.json``; :func:`steering_composite` builds the Fig. 6f run.
+
+All fields use the exact fast evaluator :func:`geogait.gaits.net_displacements`.
+
+>>> f = scaling_field(grid=5)
+>>> f.z.shape, float(np.abs(f.z[..., 2]).max()) < 1e-10
+((5, 5, 3), True)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import DataFileError, InputRangeError
+from .gaits import TwoBeatGait, composite, net_displacements
+
+__all__ = [
+    "Field",
+    "scaling_field",
+    "sliding_field",
+    "speed_gains",
+    "direction_gains",
+    "anisotropy",
+    "load_gaits",
+    "labelled_gaits",
+    "gait_from_record",
+    "steering_composite",
+    "DATA_DIR",
+]
+
+#: The repository's data folder (``data/gaits.json`` lives there).
+DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+GAITS_SCHEMA, GAITS_VERSION = "geogait.gaits", 1
+
+
+@dataclass(frozen=True)
+class Field:
+    """A displacement field on a grid of two inputs.
+
+    Attributes
+    ----------
+    subspace : {"scaling", "sliding"}
+    gait : str
+    a, b : array, shape (n, n)
+        The two inputs (``indexing="ij"``: ``a`` varies along axis 0).
+    z : array, shape (n, n, 3)
+        Net displacement per cycle, exact group product.
+    z_sum : array, shape (n, n, 3)
+        The paper's sum reading ``z_a + z_b``, for comparison.
+    fixed : tuple of float
+        The inputs held fixed (slides for a scaling field, scalings for a sliding field).
+    """
+
+    subspace: str
+    gait: str
+    a: np.ndarray
+    b: np.ndarray
+    z: np.ndarray
+    z_sum: np.ndarray
+    fixed: tuple
+
+
+def _grid(grid):
+    if isinstance(grid, (int, np.integer)):
+        if grid < 2:
+            raise InputRangeError(f"grid must have at least 2 points per axis; got {grid}")
+        return np.linspace(-1.0, 1.0, int(grid))
+    g = np.asarray(grid, dtype=float)
+    if g.ndim != 1 or g.size < 2:
+        raise InputRangeError("grid must be an int or a 1-D array of at least 2 input values")
+    return g
+
+
+def scaling_field(gait: str = "trot", grid=41, u2=(0.0, 0.0), **kw) -> Field:
+    """Net displacement over the scaling subspace ``(u1_a, u1_b)`` in ``[-1, 1]^2`` (Fig. 6a).
+
+    Parameters
+    ----------
+    gait : str
+    grid : int or array, shape (n,)
+        Points per axis, or the input values themselves.
+    u2 : pair of float
+        Fixed slides.
+    **kw
+        Passed to :func:`geogait.gaits.net_displacements` (``system``, ``t0``, ...).
+    """
+    g = _grid(grid)
+    A, B = np.meshgrid(g, g, indexing="ij")
+    z, za, zb = net_displacements(gait, A, B, u2[0], u2[1], **kw)
+    return Field("scaling", gait, A, B, z, za + zb, tuple(map(float, u2)))
+
+
+def sliding_field(gait: str = "trot", u1=(1.0, 1.0), grid=41, **kw) -> Field:
+    """Net displacement over the sliding subspace ``(u2_a, u2_b)`` for fixed scalings (Fig. 6d/6e)."""
+    g = _grid(grid)
+    A, B = np.meshgrid(g, g, indexing="ij")
+    z, za, zb = net_displacements(gait, u1[0], u1[1], A, B, **kw)
+    return Field("sliding", gait, A, B, z, za + zb, tuple(map(float, u1)))
+
+
+def speed_gains(values=(0.1, 0.4, 0.7)) -> np.ndarray:
+    """Scaling inputs along the speed axis ``u1_a = u1_b``, shape ``(n, 2)``.
+
+    >>> speed_gains([0.5])
+    array([[0.5, 0.5]])
+    """
+    v = np.asarray(values, dtype=float)
+    return np.stack([v, v], -1)
+
+
+def direction_gains(a: float, n: int = 72) -> np.ndarray:
+    r"""Circular scaling gains of eq. 15, :math:`(u_1^{13}, u_1^{24}) = a(\cos\delta, \sin\delta)`.
+
+    Returns
+    -------
+    delta : array, shape (n,)
+    u1 : array, shape (n, 2)
+
+    >>> d, u = direction_gains(0.4, 4)
+    >>> np.abs(u.round(12)).tolist()
+    [[0.4, 0.0], [0.0, 0.4], [0.4, 0.0], [0.0, 0.4]]
+    """
+    if not 0 <= a <= 1:
+        raise InputRangeError(f"the gain radius a = {a:g} must be in [0, 1] so that the inputs stay in [-1, 1]")
+    delta = np.linspace(0.0, 2 * np.pi, int(n), endpoint=False)
+    return delta, a * np.stack([np.cos(delta), np.sin(delta)], -1)
+
+
+def anisotropy(gait: str = "trot", a: float = 1.0, n: int = 360, **kw) -> dict:
+    """Translational anisotropy on the circle of gains of radius ``a``.
+
+    Returns the largest ``|z_y|`` and ``|z_x|`` reached, their ratio, and the
+    displacement around the circle.
+
+    >>> r = anisotropy(a=0.7, n=36)
+    >>> bool(r["ratio"] > 1)
+    True
+    """
+    delta, u = direction_gains(a, n)
+    z = net_displacements(gait, u[:, 0], u[:, 1], **kw)[0]
+    ymax, xmax = float(np.abs(z[:, 1]).max()), float(np.abs(z[:, 0]).max())
+    return {"a": a, "delta": delta, "z": z, "max_abs_x": xmax, "max_abs_y": ymax, "ratio": ymax / xmax}
+
+
+def load_gaits(path=None) -> dict:
+    """Read and validate the labelled-gaits file (``data/gaits.json`` by default).
+
+    Raises
+    ------
+    DataFileError
+        If the file is missing, not JSON, of another schema or version, or a record is malformed.
+    """
+    path = Path(path) if path is not None else DATA_DIR / "gaits.json"
+    try:
+        doc = json.loads(path.read_text())
+    except FileNotFoundError as e:
+        raise DataFileError(f"gait file {path} does not exist; restore data/gaits.json from the repository") from e
+    except json.JSONDecodeError as e:
+        raise DataFileError(f"gait file {path} is not valid JSON ({e}); restore it from the repository") from e
+    if not isinstance(doc, dict) or doc.get("schema") != GAITS_SCHEMA or doc.get("version") != GAITS_VERSION:
+        raise DataFileError(
+            f"gait file {path} is not a {GAITS_SCHEMA} version {GAITS_VERSION} file; "
+            "regenerate or restore it"
+        )
+    for rec in doc.get("gaits", []):
+        missing = {"label", "gait", "u1", "u2", "cycles"} - set(rec)
+        if missing or len(rec.get("u1", ())) != 2 or len(rec.get("u2", ())) != 2:
+            raise DataFileError(f"gait record {rec!r} in {path} is malformed (needs label, gait, u1[2], u2[2], cycles)")
+    return doc
+
+
+def gait_from_record(rec: dict, **kw) -> TwoBeatGait:
+    """The :class:`~geogait.gaits.TwoBeatGait` of one labelled-gait record."""
+    return TwoBeatGait(rec["gait"], u1=rec["u1"], u2=rec["u2"], **kw)
+
+
+def labelled_gaits(labels=None, path=None) -> list:
+    """Records of the labelled gaits (all, or those whose label is in ``labels``), in file order.
+
+    >>> [r["label"] for r in labelled_gaits(range(1, 4))]
+    [1, 2, 3]
+    """
+    recs = load_gaits(path)["gaits"]
+    if labels is None:
+        return recs
+    want = set(labels)
+    out = [r for r in recs if r["label"] in want]
+    missing = want - {r["label"] for r in out}
+    if missing:
+        raise DataFileError(f"no labelled gait {sorted(missing)} in the gait file")
+    return out
+
+
+def steering_composite(labels=range(4, 16), n_per_cycle: int = 100, g0=None, path=None):
+    """The Fig. 6f composite: the labelled gaits in order, each for its cycles, from ``g0``.
+
+    Returns
+    -------
+    trajectory : Trajectory
+    records : list of dict
+    """
+    recs = labelled_gaits(labels, path)
+    return composite([(gait_from_record(r), int(r["cycles"])) for r in recs], n_per_cycle, g0), recs

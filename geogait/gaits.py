@@ -1,0 +1,487 @@
+r"""Subgaits with scaling and sliding inputs, and two-beat gaits (trot, bound, pace).
+
+A **subgait** of the stance pair ``S_ij`` (paper eqs. 6, 11-13; CONVENTIONS section 7)
+is fixed by a reference shape :math:`\alpha_*`, path lengths ``(t0, tpi)``, a
+scaling input ``u1`` and a sliding input ``u2``.  With :math:`\Phi^s` the unit-speed
+flow along ``DeltaAlpha_F`` and the slide unit :math:`\sigma` (0.4),
+
+.. math::
+    \alpha_0 = \Phi^{u_1 t_0 + \sigma u_2}(\alpha_*), \qquad
+    \alpha_\pi = \Phi^{-u_1 t_\pi + \sigma u_2}(\alpha_*).
+
+The stance (phase ``tau`` in ``[0, pi]``, both feet pinned) follows the level set
+from ``alpha_0`` to ``alpha_pi``; the swing (``[pi, 2 pi]``, no contact, no body
+motion) retraces it.  Because each stance is holonomic, the subgait's displacement
+``z`` depends only on its two end shapes, and it is computed in closed form
+(:meth:`~geogait.stance.StancePair.stance_displacement`).
+
+A **two-beat gait** (trot ``S13 <-> S24``, bound ``S12 <-> S34``, pace
+``S23 <-> S14``) stands its first pair during ``[0, pi]`` and its second during
+``[pi, 2 pi]``.  Its net displacement per cycle is the group product
+``z = z_a * z_b``; N cycles give ``z^N`` (CONVENTIONS section 8).
+
+>>> import geogait as gg
+>>> z = gg.TwoBeatGait("trot", u1=(1, 1)).net_displacement()
+>>> bool(abs(z[0]) < 1e-10 and abs(z[2]) < 1e-10 and z[1] > 1.7)
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import se2
+from ._arrays import finite
+from .errors import InputRangeError, UnknownLegError
+from .flows import flow, integrate_stance
+from .systems import GAIT_PAIRS, rigid_quadruped
+
+__all__ = [
+    "SIGMA",
+    "T0",
+    "REFERENCE_NEAR",
+    "default_reference",
+    "Subgait",
+    "TwoBeatGait",
+    "Trajectory",
+    "subgait_displacements",
+    "net_displacements",
+    "turning_radius",
+    "composite",
+    "subgait_trajectory",
+    "check_inputs",
+]
+
+#: The slide unit: ``u2 = 1`` shifts the stance window by ``SIGMA`` in arc length.
+SIGMA = 0.4
+#: ``|z_theta|`` below this counts as no rotation (turning radius infinite).
+ROTATION_ZERO = 1e-12
+#: The fiducial path lengths ``(t0, tpi)``.
+T0 = (0.8, 0.8)
+#: Default reference shapes of each gait's two pairs (the paper fixes only the trot's).
+#: ``("zero_theta", near)``: the theta-panel zero on the level set through ``near``
+#: (:func:`geogait.flows.reference_point`).  ``("fixed", alpha)``: that shape.
+#:
+#: * trot: the origin of each ``B_ij`` (on the zero contour, as in the paper).
+#: * bound: the origin is the singular maximum of F, so the finder starts at
+#:   ``(-0.5, -0.5)`` for S12 and at its mirror image ``(0.5, 0.5)`` for S34, so that
+#:   ``u1 = (1, 1)`` bounds forward (our choice).
+#: * pace: inside the swing window the theta-panel of S23 and S14 vanishes only on the
+#:   diagonal ``alpha_i = alpha_j``, which is the degenerate level ``F = 4`` (a
+#:   parallelogram linkage) through two saddles; no subgait can sit there.  We use
+#:   mirror-paired shapes on the anti-diagonal, ``(-0.3, 0.3)`` and ``(0.3, -0.3)``: each
+#:   subgait rotates, and the rotations cancel between them (our choice).
+REFERENCE_NEAR = {
+    "trot": (("zero_theta", (0.0, 0.0)), ("zero_theta", (0.0, 0.0))),
+    "bound": (("zero_theta", (-0.5, -0.5)), ("zero_theta", (0.5, 0.5))),
+    "pace": (("fixed", (-0.3, 0.3)), ("fixed", (0.3, -0.3))),
+}
+
+
+def default_reference(name: str, stances) -> list:
+    """Default reference shapes ``[alpha*_a, alpha*_b]`` of gait ``name`` (see :data:`REFERENCE_NEAR`)."""
+    out = []
+    for (kind, a), st in zip(REFERENCE_NEAR[name], stances):
+        out.append(st.reference_point(near=a) if kind == "zero_theta" else np.asarray(a, float))
+    return out
+
+
+def check_inputs(name: str, value, lo: float = -1.0, hi: float = 1.0, allow: bool = False):
+    """Return ``value`` as a finite float array, raising :class:`InputRangeError` outside ``[lo, hi]``."""
+    v = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise InputRangeError(f"{name} must be finite; got {value!r}. Inputs are real numbers in [{lo:g}, {hi:g}].")
+    if not allow and (np.any(v < lo) or np.any(v > hi)):
+        bad = v[(v < lo) | (v > hi)].flat[0]
+        raise InputRangeError(
+            f"{name} = {bad:g} is outside the allowed range [{lo:g}, {hi:g}]; choose a value "
+            "inside it (or pass allow_out_of_range=True to explore beyond the paper's range)."
+        )
+    return v
+
+
+def subgait_displacements(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=SIGMA):
+    """Exact displacements of many subgaits of one pair at once (the fast evaluator).
+
+    Evaluates the level curve through ``alpha_star`` (solved once, cached on the
+    stance) at both end arc lengths of every gait, then applies the closed-form
+    holonomy.  No ODE solve per gait.
+
+    Parameters
+    ----------
+    stance : StancePair
+    alpha_star : array, shape (2,)
+    u1, u2 : array, broadcastable shapes
+        Scaling and sliding inputs (not range-checked here; see :func:`check_inputs`).
+    t0, tpi, sigma : float
+
+    Returns
+    -------
+    z : array, shape (..., 3)
+        ``(x, y, theta)`` per subgait.
+    alpha_0, alpha_pi : arrays, shape (..., 2)
+        Stance end shapes.
+
+    Raises
+    ------
+    SwingLimitError
+        If a stance path leaves the swing limits.
+
+    >>> import geogait as gg
+    >>> s13 = gg.rigid_quadruped().stance(1, 3)
+    >>> z, a0, api = subgait_displacements(s13, [0.0, 0.0], [1.0, -1.0], 0.0)
+    >>> np.allclose(z[1], gg.se2.inverse(z[0]), atol=1e-12)   # u1 -> -u1 reverses the stance
+    True
+    """
+    u1, u2 = np.broadcast_arrays(np.asarray(u1, float), np.asarray(u2, float))
+    curve = stance.level_set(alpha_star)
+    s0 = u1 * t0 + sigma * u2
+    spi = -u1 * tpi + sigma * u2
+    curve.check_arc(s0, spi)
+    a0, api = curve(s0), curve(spi)
+    return stance.stance_displacement(a0, api, check=False), a0, api
+
+
+def turning_radius(z):
+    r"""Signed turning radius of eq. 16, :math:`r = |z_{xy}| / (2 \sin(z_\theta / 2))`.
+
+    ``inf`` when the gait does not rotate, i.e. ``|z_theta| < 1e-12`` (numerical zero:
+    exact results carry rounding errors of about 1e-13).
+
+    Parameters
+    ----------
+    z : array, shape (..., 3)
+
+    >>> float(turning_radius([0.0, 2.0, 0.0]))
+    inf
+    >>> round(float(turning_radius([1.0, 1.0, np.pi / 2])), 12)
+    1.0
+    """
+    z = np.asarray(z, dtype=float)
+    d = np.hypot(z[..., 0], z[..., 1])
+    s = 2 * np.sin(z[..., 2] / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(np.abs(z[..., 2]) < ROTATION_ZERO, np.inf, d / np.where(s == 0, 1.0, s))
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A sampled gait trajectory; every array's first axis is the sample.
+
+    Attributes
+    ----------
+    tau : array, shape (n,)
+        Gait phase, accumulated over cycles (cycle ``k`` covers ``[2 pi k, 2 pi (k + 1)]``).
+    cycle : array of int, shape (n,)
+    alpha : array, shape (n, n_legs)
+        Full shape (every leg's swing angle).
+    contact : array of bool, shape (n, n_legs)
+    pose : array, shape (n, 3)
+        World body pose ``(x, y, theta)``; ``theta`` is continuous (not wrapped).
+    feet : array, shape (n, n_legs, 2)
+        World foot positions.
+    segment : array of int, shape (n,)
+        Which gait of a composite run each sample belongs to (0 otherwise).
+    system : System
+    """
+
+    tau: np.ndarray
+    cycle: np.ndarray
+    alpha: np.ndarray
+    contact: np.ndarray
+    pose: np.ndarray
+    feet: np.ndarray
+    segment: np.ndarray
+    system: object
+
+    def __len__(self) -> int:
+        return len(self.tau)
+
+
+class Subgait:
+    """One subgait of a stance pair.
+
+    Parameters
+    ----------
+    stance : StancePair
+    alpha_star : array, shape (2,), optional
+        Reference shape; found on the theta-panel's zero contour near the origin if omitted.
+    u1, u2 : float
+        Scaling and sliding inputs in ``[-1, 1]``.
+    t0, tpi : float
+        Path lengths (fiducial 0.8, 0.8).
+    sigma : float
+        Slide unit (0.4).
+    allow_out_of_range : bool
+        Permit inputs outside ``[-1, 1]``.
+
+    Raises
+    ------
+    InputRangeError, SwingLimitError, SingularShapeError
+
+    >>> import geogait as gg
+    >>> sg = Subgait(gg.rigid_quadruped().stance(1, 3), u1=1.0)
+    >>> sg.displacement().round(6) + 0.0
+    array([-0.244297,  0.867142,  0.      ])
+    """
+
+    def __init__(self, stance, alpha_star=None, u1=1.0, u2=0.0, t0=T0[0], tpi=T0[1],
+                 sigma=SIGMA, allow_out_of_range=False):
+        self.stance = stance
+        self.u1 = float(check_inputs("u1", u1, allow=allow_out_of_range))
+        self.u2 = float(check_inputs("u2", u2, allow=allow_out_of_range))
+        self.t0, self.tpi, self.sigma = (float(finite(v, n)) for v, n in ((t0, "t0"), (tpi, "tpi"), (sigma, "sigma")))
+        self.alpha_star = (stance.reference_point() if alpha_star is None
+                           else np.asarray(finite(alpha_star, "alpha_star"), float))
+        self.curve = stance.level_set(self.alpha_star)
+        self.s0 = self.u1 * self.t0 + self.sigma * self.u2
+        self.spi = -self.u1 * self.tpi + self.sigma * self.u2
+        self.curve.check_arc(self.s0, self.spi)
+        self.alpha_0, self.alpha_pi = self.curve(np.array([self.s0, self.spi]))
+
+    def __repr__(self):
+        return f"Subgait({self.stance.name}, u1={self.u1:g}, u2={self.u2:g})"
+
+    @property
+    def path_length(self) -> float:
+        """Signed stance arc length ``spi - s0`` (negative: against ``DeltaAlpha_F``)."""
+        return self.spi - self.s0
+
+    def displacement(self, method: str = "closed_form") -> np.ndarray:
+        """Net displacement ``(x, y, theta)`` of one subgait cycle, shape ``(3,)``.
+
+        ``method="closed_form"`` (default) uses the pinned-feet holonomy;
+        ``method="ode"`` solves the flow from ``alpha_star`` and integrates the stance on
+        SE(2) (the independent baseline).
+        """
+        if method == "closed_form":
+            return self.stance.stance_displacement(self.alpha_0, self.alpha_pi, check=False)
+        if method == "ode":
+            a0 = flow(self.stance, self.alpha_star, self.s0) if self.s0 else self.alpha_star
+            return integrate_stance(self.stance, a0, self.path_length)[1]
+        raise ValueError(f"method must be 'closed_form' or 'ode'; got {method!r}")
+
+    def shape(self, tau) -> np.ndarray:
+        """Reduced shape at gait phase ``tau (...)`` (any real; taken mod 2 pi): ``(..., 2)``."""
+        tau = np.mod(np.asarray(tau, float), 2 * np.pi)
+        frac = np.where(tau <= np.pi, tau / np.pi, (2 * np.pi - tau) / np.pi)
+        return self.curve(self.s0 + frac * self.path_length)
+
+    def in_stance(self, tau) -> np.ndarray:
+        """Contact state at ``tau``: True on ``[0, pi)``, False on ``[pi, 2 pi)``."""
+        return np.mod(np.asarray(tau, float), 2 * np.pi) < np.pi
+
+    def stance_pose(self, tau) -> np.ndarray:
+        """Body displacement from the cycle start at phase ``tau (...)``, shape ``(..., 3)``."""
+        tau = np.mod(np.asarray(tau, float), 2 * np.pi)
+        s = self.s0 + np.minimum(tau, np.pi) / np.pi * self.path_length
+        return self.stance.stance_displacement(self.alpha_0, self.curve(s), check=False)
+
+
+def _gait_system(system):
+    return rigid_quadruped() if system is None else system
+
+
+class TwoBeatGait:
+    """A two-beat gait: two subgaits with 50 % duty and half-cycle phasing.
+
+    Parameters
+    ----------
+    name : {"trot", "bound", "pace"}
+    u1, u2 : pairs of float
+        Scaling and sliding inputs of the first and second subgait, e.g.
+        ``u1 = (u1_13, u1_24)`` for a trot.  Each in ``[-1, 1]``.
+    system : System, optional
+        The rigid quadruped by default; any :func:`~geogait.systems.sprawled_quadruped`.
+    t0, tpi, sigma : float
+    alpha_star : pair of arrays shaped (2,), optional
+        Reference shapes; found automatically by default.
+    allow_out_of_range : bool
+
+    >>> import geogait as gg
+    >>> right = gg.TwoBeatGait("trot", u1=(-1, 1)).net_displacement()
+    >>> bool(right[0] > 0.1 and abs(right[1]) < 1e-10 and abs(right[2]) < 1e-10)
+    True
+    """
+
+    def __init__(self, name="trot", u1=(1.0, 1.0), u2=(0.0, 0.0), system=None, t0=T0[0], tpi=T0[1],
+                 sigma=SIGMA, alpha_star=None, allow_out_of_range=False):
+        if name not in GAIT_PAIRS:
+            raise UnknownLegError(f"unknown gait {name!r}; choose one of {sorted(GAIT_PAIRS)}")
+        self.name = name
+        self.system = _gait_system(system)
+        u1 = check_inputs("u1", u1, allow=allow_out_of_range)
+        u2 = check_inputs("u2", u2, allow=allow_out_of_range)
+        if u1.shape != (2,) or u2.shape != (2,):
+            raise InputRangeError(f"u1 and u2 must each be a pair (one per subgait); got {u1!r}, {u2!r}")
+        self.u1, self.u2 = tuple(u1), tuple(u2)
+        self.pairs = GAIT_PAIRS[name]
+        stances = [self.system.stance(*p) for p in self.pairs]
+        if alpha_star is None:
+            alpha_star = default_reference(name, stances)
+        self.subgaits = tuple(
+            Subgait(s, a, u1[k], u2[k], t0, tpi, sigma, allow_out_of_range)
+            for k, (s, a) in enumerate(zip(stances, alpha_star))
+        )
+
+    def __repr__(self):
+        return f"TwoBeatGait({self.name!r}, u1={self.u1}, u2={self.u2})"
+
+    @property
+    def label(self) -> str:
+        a, b = (f"{p[0]}{p[1]}" for p in self.pairs)
+        return f"{self.name} S{a}<->S{b}"
+
+    def subgait_displacements(self, method="closed_form") -> np.ndarray:
+        """Both subgaits' displacements, shape ``(2, 3)``."""
+        return np.stack([sg.displacement(method) for sg in self.subgaits])
+
+    def net_displacement(self, cycles: int = 1, method="closed_form") -> np.ndarray:
+        """Exact net displacement ``(z_a * z_b)^cycles``, shape ``(3,)``."""
+        za, zb = self.subgait_displacements(method)
+        return se2.power(se2.compose(za, zb), cycles)
+
+    def sum_approximation(self) -> np.ndarray:
+        """The paper's eq. 14 reading ``z_a + z_b`` (exact only without rotation), shape ``(3,)``."""
+        return self.subgait_displacements().sum(0)
+
+    def turning_radius(self) -> float:
+        """Signed turning radius of the per-cycle displacement (eq. 16)."""
+        return float(turning_radius(self.net_displacement()))
+
+    def trajectory(self, cycles: int = 1, n_per_cycle: int = 200, g0=None) -> Trajectory:
+        """Sample the body, shapes and contacts over ``cycles`` gait cycles; see :class:`Trajectory`."""
+        return _sample([(sg, p, k * np.pi) for k, (sg, p) in enumerate(zip(self.subgaits, self.pairs))],
+                       self.system, cycles, n_per_cycle, g0)
+
+
+def subgait_trajectory(subgait, cycles=1, n_per_cycle=200, g0=None) -> Trajectory:
+    """Trajectory of a single subgait repeated (the four-bar gait of Sec. II-D)."""
+    return _sample([(subgait, subgait.stance.pair, 0.0)], subgait.stance.system, cycles, n_per_cycle, g0)
+
+
+def _sample(parts, system, cycles, n_per_cycle, g0, segment=0) -> Trajectory:
+    cycles, n = int(cycles), int(n_per_cycle)
+    if cycles < 1 or n < 2:
+        raise InputRangeError(f"need cycles >= 1 and n_per_cycle >= 2; got {cycles}, {n}")
+    tau1 = np.arange(n) * (2 * np.pi / n)
+    nl = system.n_legs
+    alpha1 = np.zeros((n, nl))
+    contact1 = np.zeros((n, nl), bool)
+    rel = np.zeros((n, 3))  # body pose relative to the cycle start
+    acc = np.zeros(3)  # displacement of the parts already finished in the cycle
+    for sg, pair, phase in parts:
+        local = tau1 - phase
+        cols = [p - 1 for p in pair]
+        alpha1[:, cols] = sg.shape(local)
+        contact1[:, cols] = sg.in_stance(local)[:, None]
+    for sg, pair, phase in parts:
+        local = np.mod(tau1 - phase, 2 * np.pi)
+        during = (tau1 >= phase) & (tau1 < phase + np.pi)
+        after = tau1 >= phase + np.pi
+        if np.any(during):
+            rel[during] = se2.compose(np.broadcast_to(acc, (during.sum(), 3)), sg.stance_pose(local[during]))
+        acc = se2.compose(acc, sg.displacement())
+        rel[after] = acc
+    z = acc
+    g = np.zeros(3) if g0 is None else np.asarray(finite(g0, "g0"), float)
+    taus, cyc, alphas, contacts, poses = [], [], [], [], []
+    for k in range(cycles):
+        taus.append(tau1 + 2 * np.pi * k)
+        cyc.append(np.full(n, k))
+        alphas.append(alpha1)
+        contacts.append(contact1)
+        poses.append(se2.compose(np.broadcast_to(g, rel.shape), rel))
+        g = se2.compose(g, z)
+    taus.append([2 * np.pi * cycles])
+    cyc.append([cycles - 1])
+    alphas.append(alpha1[:1])
+    contacts.append(contact1[:1])
+    poses.append(g[None])
+    pose = np.concatenate(poses)
+    pose[:, 2] = np.unwrap(pose[:, 2])
+    alpha = np.concatenate(alphas)
+    feet_body = system.foot_positions(alpha)
+    feet = se2.act(pose[:, None, :], feet_body)
+    return Trajectory(np.concatenate(taus), np.concatenate(cyc).astype(int), alpha,
+                      np.concatenate(contacts), pose, feet, np.full(len(pose), segment), system)
+
+
+def composite(steps, n_per_cycle: int = 200, g0=None) -> Trajectory:
+    """A run of several gaits in sequence, each for some cycles, continuing from where the last ended.
+
+    Parameters
+    ----------
+    steps : list of (TwoBeatGait, int)
+    n_per_cycle : int
+    g0 : array, shape (3,), optional
+
+    Returns
+    -------
+    Trajectory
+        ``segment`` tells which step each sample belongs to; ``tau`` and ``cycle`` run on.
+
+    >>> import geogait as gg
+    >>> fwd = gg.TwoBeatGait("trot")
+    >>> tr = composite([(fwd, 2), (fwd, 1)], n_per_cycle=10)
+    >>> np.allclose(tr.pose[-1], fwd.net_displacement(3))
+    True
+    """
+    g = np.zeros(3) if g0 is None else np.asarray(finite(g0, "g0"), float)
+    parts, c0 = [], 0
+    for k, (gait, cycles) in enumerate(steps):
+        tr = gait.trajectory(cycles, n_per_cycle, g)
+        keep = slice(None) if k == len(steps) - 1 else slice(0, -1)
+        parts.append((tr, keep, c0, k))
+        g = tr.pose[-1].copy()
+        g[2] = se2.wrap(g[2])
+        c0 += cycles
+    if not parts:
+        raise InputRangeError("composite needs at least one (gait, cycles) step")
+    cat = lambda f: np.concatenate([f(tr)[keep] for tr, keep, _, _ in parts])  # noqa: E731
+    pose = cat(lambda t: t.pose)
+    pose[:, 2] = np.unwrap(pose[:, 2])
+    return Trajectory(
+        np.concatenate([tr.tau[keep] + 2 * np.pi * c for tr, keep, c, _ in parts]),
+        np.concatenate([tr.cycle[keep] + c for tr, keep, c, _ in parts]),
+        cat(lambda t: t.alpha), cat(lambda t: t.contact), pose, cat(lambda t: t.feet),
+        np.concatenate([np.full(len(tr.tau[keep]), k) for tr, keep, _, k in parts]),
+        parts[0][0].system,
+    )
+
+
+def net_displacements(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=None, t0=T0[0],
+                      tpi=T0[1], sigma=SIGMA, alpha_star=None, allow_out_of_range=False):
+    """Per-cycle net displacements of many two-beat gaits at once (the fast evaluator).
+
+    Parameters
+    ----------
+    name : {"trot", "bound", "pace"}
+    u1a, u1b, u2a, u2b : arrays, broadcastable
+        Scaling and sliding inputs of the first and second subgait.
+
+    Returns
+    -------
+    z : array, shape (..., 3)
+        Exact group products ``z_a * z_b``.
+    za, zb : arrays, shape (..., 3)
+        The subgaits' displacements.
+
+    >>> z, za, zb = net_displacements("trot", 1.0, 1.0)
+    >>> np.allclose(z, TwoBeatGait("trot").net_displacement(), atol=1e-12)
+    True
+    """
+    if name not in GAIT_PAIRS:
+        raise UnknownLegError(f"unknown gait {name!r}; choose one of {sorted(GAIT_PAIRS)}")
+    system = _gait_system(system)
+    ins = [check_inputs(n, v, allow=allow_out_of_range)
+           for n, v in (("u1", u1a), ("u1", u1b), ("u2", u2a), ("u2", u2b))]
+    u1a, u1b, u2a, u2b = np.broadcast_arrays(*ins)
+    stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
+    if alpha_star is None:
+        alpha_star = default_reference(name, stances)
+    za = subgait_displacements(stances[0], alpha_star[0], u1a, u2a, t0, tpi, sigma)[0]
+    zb = subgait_displacements(stances[1], alpha_star[1], u1b, u2b, t0, tpi, sigma)[0]
+    return se2.compose(za, zb), za, zb
