@@ -1,0 +1,93 @@
+# Jupyter Book 1 configuration for the geogait book.
+#
+# The book is never built from this folder directly: tools/build_book.py copies
+# the sources to build/book/, where tools/run_notebooks.py has already put the
+# papermill-executed chapter notebooks, and builds there with
+#   jupyter-book build build/book -W -n --keep-going --all
+# so every warning fails the build. Everything the HTML needs is served
+# locally (MathJax through sphinx-mathjax-offline, no launch/repository
+# buttons, no analytics, no comments): the browser test fails on any request
+# to a host other than 127.0.0.1.
+
+title: "geogait: geometric gait design for sprawled quadrupeds"
+author: the geogait team
+copyright: "2024"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [_build, Thumbs.db, .DS_Store, "**.ipynb_checkpoints"]
+
+execute:
+  # Notebooks are executed beforehand by papermill (tools/run_notebooks.py);
+  # the book renders their stored outputs and never executes anything.
+  execute_notebooks: "off"
+
+parse:
+  myst_enable_extensions:
+    - dollarmath
+    - amsmath
+    - colon_fence
+  myst_dmath_double_inline: true
+
+bibtex_bibfiles:
+  - references.bib
+
+html:
+  use_edit_page_button: false
+  use_repository_button: false
+  use_issues_button: false
+  use_multitoc_numbering: true
+  home_page_in_navbar: true
+  extra_footer: ""
+  announcement: ""
+  analytics:
+    google_analytics_id: ""
+    plausible_analytics_domain: ""
+  comments:
+    hypothesis: false
+    utterances: false
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  jupyterhub_url: ""
+  thebe: false
+  colab_url: ""
+  deepnote_url: ""
+
+# No repository: an empty URL keeps the theme from linking anywhere.
+repository:
+  url: ""
+  path_to_book: ""
+  branch: main
+
+latex:
+  latex_engine: xelatex
+  use_jupyterbook_latex: true
+
+sphinx:
+  extra_extensions:
+    # The distribution "sphinx-mathjax-offline" installs its module under the
+    # hyphenated name "sphinx-mathjax-offline" (importlib accepts it); it
+    # copies MathJax 3 into _static/mathjax and points mathjax_path there.
+    - sphinx-mathjax-offline
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  config:
+    # numpydoc-style docstrings (napoleon)
+    napoleon_numpy_docstring: true
+    napoleon_google_docstring: false
+    napoleon_use_rtype: false
+    autodoc_member_order: bysource
+    autodoc_typehints: description
+    autodoc_default_options:
+      show-inheritance: true
+    # Nitpicky mode (-n) cannot resolve third-party types (numpy, scipy, ...)
+    # without intersphinx, which would need the internet. Unresolved class
+    # and object names outside the geogait namespace are therefore ignored;
+    # broken references to geogait objects, documents, labels, equations and
+    # citations still fail the build.
+    nitpick_ignore_regex:
+      - ["py:(class|obj|data|exc|func|meth|attr)", "(?!geogait\\.).*"]
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    html_show_sourcelink: false

@@ -1,0 +1,16 @@
+# Table of contents (Jupyter Book 1, sphinx-external-toc format).
+# Chapter notebooks are book/NN_name.ipynb; the build uses their
+# papermill-executed copies in build/book/.
+format: jb-book
+root: intro
+chapters:
+  - file: conventions
+  - file: 01_four_bar_connection
+  - file: 02_f_contours
+  - file: 03_panels
+  - file: 04_trot
+  - file: 05_control_knobs
+  - file: 06_anisotropy
+  - file: 07_steering
+  - file: api
+  - file: bibliography

@@ -1,0 +1,220 @@
+"""Headless-browser check of the built book (slow).
+
+Serves ``<build>/book/_build/html`` (``<build>`` is ``$GEOGAIT_BUILD_DIR`` or ``build/``)
+with ``http.server`` on 127.0.0.1 and a free port, opens EVERY HTML page in headless
+Chromium through Playwright and fails, naming the page and the problem, on
+
+* unrendered math: raw TeX (``$$``, ``\\(``, ``\\[``, ``\\begin{``, ``$x^2$``...) left in the
+  visible text outside code, a math element that MathJax did not turn into an
+  ``mjx-container``, or a MathJax error box (``mjx-merror``),
+* a broken image (``naturalWidth == 0``) or an HTTP error response,
+* a console error or an uncaught JavaScript exception,
+* any request to a host other than 127.0.0.1 (such requests are blocked and reported).
+
+A full-page screenshot of each page goes to ``<build>/screenshots/``. If the book has not
+been built yet, it is built first with ``tools/build_book.py --smoke``.
+
+The browser is ``$GEOGAIT_CHROMIUM`` or the first of /usr/bin/chromium, ``chromium``,
+``chromium-browser``, ``google-chrome`` on PATH (``.ci/run`` installs Debian's chromium);
+Playwright's own browser downloads are never used.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import os
+import shutil
+import subprocess
+import sys
+import threading
+from pathlib import Path
+from urllib.parse import urlsplit
+
+import pytest
+import run_notebooks  # tools/, put on sys.path by conftest.py
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(3600)]
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = run_notebooks.default_build_dir()
+HTML = BUILD / "book" / "_build" / "html"
+SCREENSHOTS = BUILD / "screenshots"
+CHROMIUM_FLAGS = [
+    "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic",
+]
+SKIP_DIRS = {"_static", "_sources", "_images", "_sphinx_design_static"}
+
+WAIT_FOR_MATHJAX = """
+async () => {
+  if (!document.querySelector('.math, mjx-container, script[src*="mathjax"]')) return 'no math';
+  const start = Date.now();
+  while (!(window.MathJax && MathJax.startup && MathJax.startup.promise)) {
+    if (Date.now() - start > 20000) return 'MathJax did not load';
+    await new Promise(r => setTimeout(r, 100));
+  }
+  await MathJax.startup.promise;
+  return 'ok';
+}
+"""
+
+BROKEN_IMAGES = """
+async () => {
+  const imgs = Array.from(document.images);
+  imgs.forEach(img => { img.loading = 'eager'; });
+  await Promise.all(imgs.map(img => img.complete ? null : new Promise(done => {
+    img.addEventListener('load', done); img.addEventListener('error', done);
+    setTimeout(done, 15000);
+  })));
+  return imgs.filter(img => img.naturalWidth === 0)
+             .map(img => img.getAttribute('src') || '<img without src>');
+}
+"""
+
+MATH_STATE = r"""
+() => {
+  const skip = 'pre, code, kbd, samp, script, style, textarea, mjx-container, .highlight';
+  const tex = /\$\$|\\\(|\\\)|\\\[|\\\]|\\begin\{|\$[^$\s][^$]*[\\^_{][^$]*\$/;
+  const raw = [];
+  const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  while (walker.nextNode()) {
+    const el = walker.currentNode.parentElement;
+    if (!el || el.closest(skip) || !el.getClientRects().length) continue;
+    const text = walker.currentNode.textContent;
+    if (tex.test(text)) raw.push(text.trim().slice(0, 80));
+  }
+  const math = Array.from(document.querySelectorAll('.math'));
+  return {
+    raw,
+    math: math.length,
+    mjx: document.querySelectorAll('mjx-container').length,
+    unrendered: math.filter(e => !e.querySelector('mjx-container'))
+                    .map(e => e.textContent.trim().slice(0, 80)),
+    errors: Array.from(document.querySelectorAll('mjx-merror'))
+                 .map(e => e.getAttribute('data-mjx-error') || e.textContent),
+  };
+}
+"""
+
+
+def chromium_executable() -> str:
+    """Path of the system Chromium to drive (see the module docstring)."""
+    candidates = [os.environ.get("GEOGAIT_CHROMIUM"), "/usr/bin/chromium"]
+    candidates += [shutil.which(n) for n in ("chromium", "chromium-browser", "google-chrome")]
+    for path in candidates:
+        if path and Path(path).exists():
+            return path
+    pytest.fail("no Chromium found: install it (`apt-get install -y chromium`, as .ci/run "
+                "does) or set GEOGAIT_CHROMIUM to its executable")
+
+
+@pytest.fixture(scope="module")
+def html_dir() -> Path:
+    """The built book's HTML folder; builds the book (smoke mode) if it is missing."""
+    if not (HTML / "index.html").exists():
+        cmd = [sys.executable, str(ROOT / "tools" / "build_book.py"), "--smoke",
+               "--build-dir", str(BUILD)]
+        status = subprocess.call(cmd, stdin=subprocess.DEVNULL)
+        assert status == 0, f"building the book failed: {' '.join(cmd)} exited with {status}"
+    assert (HTML / "index.html").exists(), f"{HTML / 'index.html'} missing after the build"
+    return HTML
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format, *args):  # noqa: A002 - signature of the base class
+        pass
+
+
+@pytest.fixture(scope="module")
+def server(html_dir):
+    """Base URL of a local HTTP server for ``html_dir`` (127.0.0.1, random free port)."""
+    handler = functools.partial(_QuietHandler, directory=str(html_dir))
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+def html_pages(html_dir: Path) -> list[str]:
+    """Every HTML page of the book, as paths relative to ``html_dir``."""
+    pages = []
+    for path in sorted(html_dir.rglob("*.html")):
+        rel = path.relative_to(html_dir)
+        if not (set(rel.parts[:-1]) & SKIP_DIRS):
+            pages.append(rel.as_posix())
+    return pages
+
+
+def check_page(context, base: str, rel: str) -> list[str]:
+    """Open one page; return its problems (empty if it is fine) and save a screenshot."""
+    problems: list[str] = []
+    page = context.new_page()
+    page.on("console", lambda msg: problems.append(f"console error: {msg.text}")
+            if msg.type == "error" else None)
+    page.on("pageerror", lambda exc: problems.append(f"JavaScript exception: {exc}"))
+    page.on("response", lambda r: problems.append(f"HTTP {r.status} for {r.url}")
+            if r.status >= 400 else None)
+
+    def route(route):
+        url = route.request.url
+        if urlsplit(url).scheme in ("http", "https", "ws", "wss") and \
+                urlsplit(url).hostname != "127.0.0.1":
+            problems.append(f"request to another host (blocked): {url}")
+            route.abort()
+        else:
+            route.continue_()
+
+    page.route("**/*", route)
+    try:
+        page.goto(f"{base}/{rel}", wait_until="load", timeout=60_000)
+        mathjax = page.evaluate(WAIT_FOR_MATHJAX)
+        if mathjax not in ("ok", "no math"):
+            problems.append(mathjax)
+        for src in page.evaluate(BROKEN_IMAGES):
+            problems.append(f"broken image (naturalWidth 0): {src}")
+        math = page.evaluate(MATH_STATE)
+        for text in math["raw"]:
+            problems.append(f"raw TeX visible (math not rendered): {text!r}")
+        if math["math"] and not math["mjx"]:
+            problems.append(f"{math['math']} math element(s) but no mjx-container")
+        for text in math["unrendered"]:
+            problems.append(f"math element not typeset by MathJax: {text!r}")
+        for text in math["errors"]:
+            problems.append(f"MathJax error: {text!r}")
+        page.wait_for_timeout(100)  # let late console messages arrive
+        shot = SCREENSHOTS / (rel.removesuffix(".html").replace("/", "__") + ".png")
+        page.screenshot(path=str(shot), full_page=True)
+    except Exception as exc:  # a timeout or crash is a problem of this page, not a test error
+        problems.append(f"could not check the page: {type(exc).__name__}: {exc}")
+    finally:
+        page.close()
+    return problems
+
+
+def test_every_page_renders_offline(html_dir, server):
+    """Every page renders its math and images, without errors or non-local requests."""
+    from playwright.sync_api import sync_playwright
+
+    pages = html_pages(html_dir)
+    assert "index.html" in pages, f"no index.html in {html_dir}"
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    for old in SCREENSHOTS.glob("*.png"):
+        old.unlink()
+    failures = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=chromium_executable(), headless=True,
+                                     args=CHROMIUM_FLAGS)
+        try:
+            context = browser.new_context(viewport={"width": 1280, "height": 900},
+                                          service_workers="block")
+            for rel in pages:
+                failures += [f"{rel}: {problem}" for problem in check_page(context, server, rel)]
+            context.close()
+        finally:
+            browser.close()
+    print(f"checked {len(pages)} page(s); screenshots in {SCREENSHOTS}")
+    assert not failures, (f"{len(failures)} problem(s) in the built book ({html_dir}):\n"
+                          + "\n".join(failures))

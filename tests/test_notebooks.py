@@ -1,0 +1,145 @@
+"""End-to-end check of the chapter notebooks (slow).
+
+Runs every chapter notebook ``book/NN_name.ipynb`` through ``tools/run_notebooks.py`` in
+smoke mode into a temporary build folder and checks the contract of that script's module
+docstring: each notebook runs without error, writes ``numbers/NN_name.json`` (a JSON
+object) and at least one figure ``figures/NN_*.png``.
+
+The session fixture ``notebook_numbers`` maps each notebook name (``"02_f_contours"``) to
+its loaded numbers JSON, for the per-chapter assertions at the end of this file.
+
+When ``GEOGAIT_REUSE_NOTEBOOK_RUN`` names a build folder whose executed notebooks are
+fresh smoke runs (the ``ci`` nox session sets it right after running them), that run is
+checked instead of executing everything a second time.
+
+Run alone with ``python3 dev.py nox -- -s slow -- tests/test_notebooks.py`` or,
+inside the venv, ``pytest -m slow tests/test_notebooks.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+import run_notebooks  # tools/, put on sys.path by conftest.py
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(3600)]
+
+ROOT = Path(__file__).resolve().parents[1]
+BOOK = run_notebooks.default_book_dir()
+NOTEBOOKS = run_notebooks.chapter_notebooks(BOOK)
+NAMES = [nb.stem for nb in NOTEBOOKS]
+NO_NOTEBOOKS = f"no chapter notebooks ({run_notebooks.CHAPTER_GLOB}) in {BOOK} yet"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@dataclass
+class NotebookRun:
+    """Where a smoke run of all chapter notebooks wrote its outputs, and how it went."""
+
+    build: Path
+    returncode: int
+    output: str
+    reused: bool = False
+    numbers: dict[str, dict] = field(default_factory=dict)
+
+
+def _fresh_smoke_run(build: Path) -> bool:
+    dependency = run_notebooks.newest_dependency()
+    for nb in NOTEBOOKS:
+        if run_notebooks.staleness(nb, build, smoke=True, dependency=dependency):
+            return False
+        meta = json.loads((build / "book" / nb.name).read_text(encoding="utf-8"))
+        if meta["metadata"]["papermill"]["parameters"].get("smoke") is not True:
+            return False
+    return True
+
+
+@pytest.fixture(scope="session")
+def notebook_run(tmp_path_factory) -> NotebookRun:
+    """Smoke-run every chapter notebook once per test session (or reuse a fresh run)."""
+    if not NOTEBOOKS:
+        pytest.skip(NO_NOTEBOOKS)
+    reuse = os.environ.get("GEOGAIT_REUSE_NOTEBOOK_RUN")
+    if reuse and _fresh_smoke_run(Path(reuse).resolve()):
+        run = NotebookRun(Path(reuse).resolve(), 0, "reused the fresh smoke run", reused=True)
+    else:
+        build = tmp_path_factory.mktemp("notebook_build")
+        cmd = [sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--smoke",
+               "--book-dir", str(BOOK), "--build-dir", str(build)]
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              stdin=subprocess.DEVNULL, text=True)
+        print(proc.stdout)
+        run = NotebookRun(build, proc.returncode, proc.stdout)
+    for name in NAMES:
+        path = run.build / "numbers" / f"{name}.json"
+        if path.exists():
+            run.numbers[name] = json.loads(path.read_text(encoding="utf-8"))
+    return run
+
+
+@pytest.fixture(scope="session")
+def notebook_numbers(notebook_run) -> dict[str, dict]:
+    """``{"NN_name": <numbers/NN_name.json loaded>}`` for every notebook that wrote one."""
+    return notebook_run.numbers
+
+
+def chapter(notebook_numbers: dict[str, dict], name: str) -> dict:
+    """Numbers of chapter ``name``; skips the test if that notebook does not exist yet."""
+    if name not in NAMES:
+        pytest.skip(f"book/{name}.ipynb does not exist yet")
+    assert name in notebook_numbers, f"{name}: numbers/{name}.json was not written"
+    return notebook_numbers[name]
+
+
+def _params(names):
+    return names or [pytest.param(None, marks=pytest.mark.skip(reason=NO_NOTEBOOKS))]
+
+
+# --------------------------------------------------------------------------------------
+# Generic checks, for every chapter notebook
+# --------------------------------------------------------------------------------------
+
+
+def test_all_notebooks_execute(notebook_run):
+    """Every chapter notebook runs to the end in smoke mode."""
+    assert notebook_run.returncode == 0, (
+        "notebook execution failed (the ERROR lines name the notebook and cell):\n"
+        + notebook_run.output[-6000:])
+
+
+@pytest.mark.parametrize("name", _params(NAMES))
+def test_numbers_json_written(notebook_run, name):
+    """The notebook wrote numbers/NN_name.json holding a JSON object."""
+    path = notebook_run.build / "numbers" / f"{name}.json"
+    assert path.exists(), f"{name}: did not write numbers/{name}.json"
+    assert isinstance(notebook_run.numbers.get(name), dict), (
+        f"{name}: numbers/{name}.json is not a JSON object")
+
+
+@pytest.mark.parametrize("name", _params(NAMES))
+def test_figure_png_written(notebook_run, name):
+    """The notebook wrote at least one valid PNG figures/NN_*.png."""
+    pngs = sorted((notebook_run.build / "figures").glob(f"{name[:3]}*.png"))
+    assert pngs, f"{name}: wrote no figure figures/{name[:3]}*.png"
+    for png in pngs:
+        with png.open("rb") as fh:
+            assert fh.read(8) == PNG_SIGNATURE, f"{name}: {png.name} is not a PNG file"
+
+
+# --------------------------------------------------------------------------------------
+# Per-chapter checks: NOTEBOOK AUTHORS, ADD YOUR ASSERTIONS BELOW.
+#
+# Use ``chapter(notebook_numbers, "NN_name")`` to get a notebook's numbers JSON (the test
+# is skipped while that notebook does not exist). The values come from a SMOKE run, so
+# choose tolerances that hold at smoke resolution. Example:
+#
+# def test_02_f_contours_numbers(notebook_numbers):
+#     n = chapter(notebook_numbers, "02_f_contours")
+#     assert n["max_abs_curl"] == pytest.approx(1.23, rel=0.05)
+# --------------------------------------------------------------------------------------
