@@ -1,0 +1,229 @@
+"""Group laws of SE(2) (geogait.se2) as property tests.
+
+Poses are ``(x, y, theta)``; angles are compared modulo 2 pi.  The angle strategy mixes
+uniform angles with the hard cases: near 0 (the series branch of exp/log, |theta| ~ 1e-5,
+1e-8, and either side of the branch switch at 1e-4) and near +-pi (pi - 1e-9, -pi + 1e-9,
+pi itself).  ``exp`` is also checked against the matrix exponential of the hat matrix, an
+independent derivation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.linalg import expm
+
+import geogait as gg
+from geogait import se2
+
+settings.register_profile("geogait-core", max_examples=60, deadline=None)
+settings.load_profile("geogait-core")
+
+PI = np.pi
+SPECIAL_ANGLES = [
+    0.0, 1e-5, -1e-5, 1e-8, -1e-8, 1e-4 * (1 - 1e-9), 1e-4 * (1 + 1e-9), -1e-4,
+    PI - 1e-9, -PI + 1e-9, PI, PI / 2, -PI / 2,
+]
+ATOL = 1e-9
+
+coord = st.floats(-5.0, 5.0, allow_nan=False)
+angle = st.one_of(st.sampled_from(SPECIAL_ANGLES), st.floats(-PI, PI, allow_nan=False))
+# twist angles for log(exp(xi)) == xi must satisfy |xi_theta| < pi
+open_angle = st.one_of(
+    st.sampled_from([a for a in SPECIAL_ANGLES if abs(a) < PI]),
+    st.floats(-PI + 1e-9, PI - 1e-9, allow_nan=False),
+)
+pose = st.tuples(coord, coord, angle).map(np.array)
+twist = st.tuples(coord, coord, open_angle).map(np.array)
+
+
+def angle_diff(a, b):
+    """Difference of angles modulo 2 pi, in ``[-pi, pi]``."""
+    d = np.mod(np.asarray(a) - np.asarray(b) + PI, 2 * PI) - PI
+    return np.abs(d)
+
+
+def assert_pose_close(g, h, atol=ATOL):
+    g, h = np.asarray(g), np.asarray(h)
+    np.testing.assert_allclose(g[..., :2], h[..., :2], rtol=0, atol=atol)
+    assert np.all(angle_diff(g[..., 2], h[..., 2]) < atol), (g, h)
+
+
+def hat(xi):
+    """3x3 Lie-algebra matrix of a body twist ``(v_x, v_y, omega)``."""
+    vx, vy, w = xi
+    return np.array([[0.0, -w, vx], [w, 0.0, vy], [0.0, 0.0, 0.0]])
+
+
+def matrix(g):
+    """Homogeneous 3x3 matrix of a pose."""
+    c, s = np.cos(g[2]), np.sin(g[2])
+    return np.array([[c, -s, g[0]], [s, c, g[1]], [0.0, 0.0, 1.0]])
+
+
+def from_matrix(m):
+    return np.array([m[0, 2], m[1, 2], np.arctan2(m[1, 0], m[0, 0])])
+
+
+# ---------------------------------------------------------------- basic group laws
+@given(pose, pose, pose)
+def test_compose_is_associative(g, h, k):
+    assert_pose_close(se2.compose(se2.compose(g, h), k), se2.compose(g, se2.compose(h, k)))
+
+
+@given(pose, pose)
+def test_compose_matches_homogeneous_matrix_product(g, h):
+    assert_pose_close(se2.compose(g, h), from_matrix(matrix(g) @ matrix(h)))
+
+
+@given(pose)
+def test_identity_is_neutral_on_both_sides(g):
+    e = se2.identity()
+    assert_pose_close(se2.compose(e, g), g)
+    assert_pose_close(se2.compose(g, e), g)
+
+
+@given(pose)
+def test_inverse_gives_identity_on_both_sides(g):
+    assert_pose_close(se2.compose(g, se2.inverse(g)), np.zeros(3))
+    assert_pose_close(se2.compose(se2.inverse(g), g), np.zeros(3))
+
+
+@given(pose, pose)
+def test_relative_of_compose_recovers_h(g, h):
+    assert_pose_close(se2.relative(g, se2.compose(g, h)), h)
+
+
+@given(pose, pose, st.tuples(coord, coord).map(np.array))
+def test_act_is_a_left_action(g, h, p):
+    np.testing.assert_allclose(
+        se2.act(se2.compose(g, h), p), se2.act(g, se2.act(h, p)), rtol=0, atol=ATOL
+    )
+
+
+@given(pose)
+def test_angles_are_wrapped_to_half_open_interval(g):
+    out = se2.compose(g, g)
+    assert -PI < out[2] <= PI
+    assert -PI < se2.inverse(g)[2] <= PI
+
+
+def test_wrap_sends_minus_pi_to_plus_pi():
+    assert se2.wrap(-PI) == PI
+    assert se2.wrap(PI) == PI
+    assert abs(se2.wrap(3 * PI / 2) + PI / 2) < 1e-15
+
+
+# ---------------------------------------------------------------- exp and log
+@given(pose)
+def test_exp_of_log_is_identity_map(g):
+    assert_pose_close(se2.exp(se2.log(g)), g)
+
+
+@given(twist)
+def test_log_of_exp_recovers_twist_inside_pi(xi):
+    np.testing.assert_allclose(se2.log(se2.exp(xi)), xi, rtol=0, atol=ATOL)
+
+
+@given(st.tuples(coord, coord, angle).map(np.array))
+def test_exp_matches_matrix_exponential_of_hat(xi):
+    assert_pose_close(se2.exp(xi), from_matrix(expm(hat(xi))), atol=1e-9)
+
+
+@given(pose)
+def test_log_theta_is_within_pi(g):
+    assert abs(se2.log(g)[2]) <= PI
+
+
+def test_exp_log_continuous_across_series_branch():
+    """The series branch (|theta| < 1e-4) and the closed form agree where they meet.
+
+    The closed form ``(1 - cos t) / t`` just above the switch loses about 3e-13 to
+    cancellation (measured), so the bound here is 1e-12, far inside the 1e-9 budget.
+    """
+    v = np.array([1.3, -0.7])
+    for w in (1e-4 * (1 - 1e-12), 1e-4 * (1 + 1e-12), -1e-4 * (1 + 1e-12)):
+        xi = np.r_[v, w]
+        assert_pose_close(se2.exp(xi), from_matrix(expm(hat(xi))), atol=1e-12)
+        np.testing.assert_allclose(se2.log(se2.exp(xi)), xi, rtol=0, atol=1e-12)
+
+
+# ---------------------------------------------------------------- adjoint
+@given(pose, pose)
+def test_adjoint_is_a_homomorphism(g, h):
+    np.testing.assert_allclose(
+        se2.adjoint(se2.compose(g, h)), se2.adjoint(g) @ se2.adjoint(h), rtol=0, atol=ATOL
+    )
+
+
+@given(pose, twist)
+def test_conjugation_of_exp_is_exp_of_adjoint(g, xi):
+    lhs = se2.compose(se2.compose(g, se2.exp(xi)), se2.inverse(g))
+    rhs = se2.exp(se2.adjoint(g) @ xi)
+    assert_pose_close(lhs, rhs, atol=1e-8)
+
+
+@given(pose, twist)
+def test_adjoint_matches_matrix_conjugation_of_hat(g, xi):
+    m = matrix(g)
+    conj = m @ hat(xi) @ np.linalg.inv(m)
+    expected = np.array([conj[0, 2], conj[1, 2], conj[1, 0]])
+    np.testing.assert_allclose(se2.adjoint(g) @ xi, expected, rtol=0, atol=1e-9)
+
+
+# ---------------------------------------------------------------- power and integrate
+@given(pose, st.integers(-7, 7))
+def test_power_equals_repeated_compose(g, n):
+    expected = np.zeros(3)
+    step = g if n >= 0 else se2.inverse(g)
+    for _ in range(abs(n)):
+        expected = se2.compose(expected, step)
+    assert_pose_close(se2.power(g, n), expected, atol=1e-8)
+
+
+@given(twist, st.floats(0.05, 3.0), st.integers(1, 40))
+def test_integrate_constant_twist_equals_exp(xi, T, n):
+    g = se2.integrate(np.tile(xi, (n, 1)), T / n)
+    assert g.shape == (n + 1, 3)
+    assert_pose_close(g[0], np.zeros(3))
+    assert_pose_close(g[-1], se2.exp(xi * T), atol=1e-8)
+
+
+@given(pose, twist)
+def test_integrate_starts_at_g0_and_composes_on_the_right(g0, xi):
+    g = se2.integrate(np.tile(xi, (3, 1)), 0.5, g0=g0)
+    assert_pose_close(g[0], g0)
+    assert_pose_close(g[-1], se2.compose(g0, se2.exp(1.5 * xi)), atol=1e-8)
+
+
+def test_integrate_half_turns_close_a_loop():
+    """Two half turns of unit forward speed and unit turn rate pi return to the start."""
+    g = se2.integrate([[1.0, 0.0, PI]] * 2, 1.0)
+    assert_pose_close(g[-1], np.zeros(3), atol=1e-12)
+    # first half: a semicircle of radius 1/pi, ending at (0, 2/pi) facing backwards
+    assert_pose_close(g[1], [0.0, 2 / PI, PI], atol=1e-12)
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("fn", [se2.exp, se2.log, se2.inverse, se2.adjoint])
+@pytest.mark.parametrize("bad", [[np.nan, 0.0, 0.0], [0.0, np.inf, 0.0], [1.0, 2.0]])
+def test_bad_pose_raises_shape_input_error(fn, bad):
+    with pytest.raises(gg.ShapeInputError):
+        fn(bad)
+
+
+def test_compose_rejects_wrong_last_axis_with_shape_in_message():
+    with pytest.raises(gg.ShapeInputError, match=r"\(4,\)"):
+        se2.compose([0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="library bug: se2.integrate raises a plain ValueError, not ShapeInputError, "
+    "for xi of the wrong rank",
+)
+def test_integrate_wrong_rank_raises_shape_input_error():
+    with pytest.raises(gg.ShapeInputError):
+        se2.integrate([1.0, 0.0, 0.0], 1.0)
