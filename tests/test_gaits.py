@@ -1,0 +1,454 @@
+"""Tests of geogait.gaits: subgaits, two-beat gaits, the fast evaluator and trajectories.
+
+The checks are symmetry properties of the rigid quadruped (CONVENTIONS sections 3, 7, 8),
+group laws of the composition, and independent cross-checks (ODE baseline, pinned feet,
+circle through the per-cycle positions).  No expected value is copied from the code's output.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import geogait as gg
+from geogait import se2
+
+TOL = 1e-10
+
+# x-mirror (reflection about the body's y axis) and y-mirror (about the x axis) of a
+# displacement: conjugation by the reflection negates one translation and the rotation.
+X_MIRROR = np.array([-1.0, 1.0, -1.0])
+Y_MIRROR = np.array([1.0, -1.0, -1.0])
+
+
+@pytest.fixture(scope="module")
+def rng():
+    return np.random.default_rng(20240613)
+
+
+@pytest.fixture(scope="module")
+def trot():
+    return gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(0.0, 0.0))
+
+
+def random_inputs(rng, n):
+    """``n`` random trot inputs ``(u1a, u1b, u2a, u2b)`` in ``[-1, 1]^4`` (all fit the window)."""
+    return rng.uniform(-1.0, 1.0, size=(n, 4))
+
+
+def stance_13_24():
+    quad = gg.rigid_quadruped()
+    return quad.stance(1, 3), quad.stance(2, 4)
+
+
+# --------------------------------------------------------------------------- fiducial trots
+def test_forward_trot_moves_along_plus_y_only(trot):
+    z = trot.net_displacement()
+    assert abs(z[0]) < TOL and abs(z[2]) < TOL
+    assert z[1] > 0
+
+
+def test_forward_trot_subgaits_contribute_equal_y_and_opposite_x(trot):
+    za, zb = trot.subgait_displacements()
+    assert za[1] == pytest.approx(zb[1], abs=TOL)
+    assert za[0] == pytest.approx(-zb[0], abs=TOL)
+    assert abs(za[2]) < TOL and abs(zb[2]) < TOL
+
+
+def test_right_trot_moves_along_plus_x_only():
+    z = gg.TwoBeatGait("trot", u1=(-1.0, 1.0)).net_displacement()
+    assert z[0] > 0
+    assert abs(z[1]) < TOL and abs(z[2]) < TOL
+
+
+def test_backward_trot_is_inverse_of_forward_trot(trot):
+    back = gg.TwoBeatGait("trot", u1=(-1.0, -1.0)).net_displacement()
+    np.testing.assert_allclose(back, se2.inverse(trot.net_displacement()), atol=1e-12)
+
+
+# --------------------------------------------------------------------------- u1 sign flip
+@pytest.mark.parametrize("u2", [0.0, 0.7, -0.45])
+def test_flipping_u1_reverses_the_stance_to_the_group_inverse(rng, u2):
+    for stance in stance_13_24():
+        for u1 in rng.uniform(-1, 1, 4):
+            z = gg.Subgait(stance, u1=u1, u2=u2).displacement()
+            zf = gg.Subgait(stance, u1=-u1, u2=u2).displacement()
+            np.testing.assert_allclose(zf, se2.inverse(z), atol=1e-12)
+
+
+def test_flipping_u1_swaps_the_stance_ends_even_when_slid():
+    s13 = stance_13_24()[0]
+    a = gg.Subgait(s13, u1=0.6, u2=0.8)
+    b = gg.Subgait(s13, u1=-0.6, u2=0.8)
+    np.testing.assert_allclose(a.alpha_0, b.alpha_pi, atol=1e-12)
+    np.testing.assert_allclose(a.alpha_pi, b.alpha_0, atol=1e-12)
+
+
+def test_flipping_u1_with_unequal_path_lengths_needs_swapped_path_lengths():
+    # s0 = u1 t0 + sigma u2, spi = -u1 tpi + sigma u2: -u1 swaps the ends only if t0, tpi swap too
+    s13 = stance_13_24()[0]
+    z = gg.Subgait(s13, u1=0.7, u2=0.3, t0=0.9, tpi=0.5).displacement()
+    zf = gg.Subgait(s13, u1=-0.7, u2=0.3, t0=0.5, tpi=0.9).displacement()
+    np.testing.assert_allclose(zf, se2.inverse(z), atol=1e-12)
+    zf_same = gg.Subgait(s13, u1=-0.7, u2=0.3, t0=0.9, tpi=0.5).displacement()
+    assert np.abs(zf_same - se2.inverse(z)).max() > 1e-3
+
+
+# --------------------------------------------------------------------------- mirror symmetries
+def test_trot_s24_subgait_is_x_mirror_of_s13_for_same_inputs(rng):
+    u = rng.uniform(-1, 1, size=(50, 2))
+    _, za, _ = gg.net_displacements("trot", u[:, 0], 0.0, u[:, 1], 0.0)
+    _, _, zb = gg.net_displacements("trot", 0.0, u[:, 0], 0.0, u[:, 1])
+    np.testing.assert_allclose(zb, za * X_MIRROR, atol=1e-12)
+
+
+def test_trot_net_displacement_mirrors_when_subgait_inputs_swap(rng):
+    # the x-mirror maps S13 onto S24, so swapping the subgaits' inputs mirrors each part;
+    # the mirror is a group automorphism, but the order of the product then differs:
+    # mirror(z(u_a, u_b)) = mirror(z_a) mirror(z_b) = z_b(u_a) z_a(u_b)
+    for u in random_inputs(rng, 10):
+        z = gg.net_displacements("trot", *u)[0]
+        _, za_s, zb_s = gg.net_displacements("trot", u[1], u[0], u[3], u[2])
+        np.testing.assert_allclose(z * X_MIRROR, se2.compose(zb_s, za_s), atol=1e-12)
+
+
+# --------------------------------------------------------------------------- scaling field
+def test_scaling_field_has_paper_zero_contours_and_no_rotation():
+    g = np.linspace(-1, 1, 21)
+    A, B = np.meshgrid(g, g, indexing="ij")
+    z = gg.net_displacements("trot", A, B, 0.0, 0.0)[0]
+    assert np.abs(z[..., 2]).max() < TOL
+    diag, anti = np.isclose(A, B), np.isclose(A, -B)
+    assert np.abs(z[diag][:, 0]).max() < TOL
+    assert np.abs(z[anti][:, 1]).max() < TOL
+    # and x, y really vary off those contours (the zero contours are not trivial)
+    assert np.abs(z[..., 0]).max() > 0.1 and np.abs(z[..., 1]).max() > 0.1
+
+
+# --------------------------------------------------------------------------- sliding fields
+def _slide_grid(u1, n=21):
+    g = np.linspace(-1, 1, n)
+    A, B = np.meshgrid(g, g, indexing="ij")
+    return A, B, gg.net_displacements("trot", u1[0], u1[1], A, B)[0]
+
+
+def test_forward_trot_slides_rotate_only_off_the_diagonal():
+    A, B, z = _slide_grid((1.0, 1.0))
+    th = z[..., 2]
+    assert np.abs(th[np.isclose(A, B)]).max() < TOL
+    above, below = th[A > B + 1e-9], th[A < B - 1e-9]
+    assert np.all(np.sign(above) == np.sign(above[0])) and np.all(np.sign(below) == -np.sign(above[0]))
+    assert np.abs(above).min() > 1e-6 and np.abs(below).min() > 1e-6
+    anti = th[np.arange(21), np.arange(21)[::-1]]  # u2_13 from -1 to 1, u2_24 = -u2_13
+    assert np.all(np.diff(anti) > 0) or np.all(np.diff(anti) < 0)
+
+
+def test_right_trot_slides_swap_diagonals():
+    # CONVENTIONS section 8: for u1 = (-1, 1) rotation varies along u2_13 = +u2_24
+    A, B, z = _slide_grid((-1.0, 1.0))
+    th = z[..., 2]
+    assert np.abs(th[np.isclose(A, -B)]).max() < TOL
+    above, below = th[A > -B + 1e-9], th[A < -B - 1e-9]
+    assert np.all(np.sign(above) == np.sign(above[0])) and np.all(np.sign(below) == -np.sign(above[0]))
+    diag = th[np.arange(21), np.arange(21)]
+    assert np.all(np.diff(diag) > 0) or np.all(np.diff(diag) < 0)
+
+
+# --------------------------------------------------------------------------- fast vs ODE
+def test_fast_evaluator_equals_ode_baseline_on_random_trots(rng):
+    u = random_inputs(rng, 20)
+    z, za, zb = gg.net_displacements("trot", u[:, 0], u[:, 1], u[:, 2], u[:, 3])
+    for k in range(len(u)):
+        gait = gg.TwoBeatGait("trot", u1=u[k, :2], u2=u[k, 2:])
+        np.testing.assert_allclose(gait.subgait_displacements(method="ode"), np.stack([za[k], zb[k]]),
+                                   atol=1e-9)
+        np.testing.assert_allclose(gait.net_displacement(method="ode"), z[k], atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["bound", "pace"])
+def test_fast_evaluator_equals_ode_baseline_for_bound_and_pace(rng, name):
+    for u in rng.uniform(-0.9, 0.9, size=(3, 4)):
+        gait = gg.TwoBeatGait(name, u1=u[:2], u2=u[2:])
+        z = gg.net_displacements(name, *u)[0]
+        np.testing.assert_allclose(gait.net_displacement(method="ode"), z, atol=1e-9)
+
+
+def test_subgait_displacements_matches_subgait_objects(rng):
+    s13 = stance_13_24()[0]
+    u1, u2 = rng.uniform(-1, 1, 5), rng.uniform(-1, 1, 5)
+    z = gg.subgait_displacements(s13, [0.0, 0.0], u1, u2)[0]
+    for k in range(5):
+        np.testing.assert_allclose(z[k], gg.Subgait(s13, u1=u1[k], u2=u2[k]).displacement(), atol=1e-12)
+
+
+# --------------------------------------------------------------------------- group composition
+def test_net_displacement_is_group_product_of_subgaits(rng):
+    for u in random_inputs(rng, 5):
+        gait = gg.TwoBeatGait("trot", u1=u[:2], u2=u[2:])
+        za, zb = gait.subgait_displacements()
+        np.testing.assert_allclose(gait.net_displacement(), se2.compose(za, zb), atol=1e-12)
+
+
+@pytest.mark.parametrize("cycles", [1, 2, 5])
+def test_n_cycle_displacement_equals_trajectory_end_pose(cycles):
+    gait = gg.TwoBeatGait("trot", u1=(1.0, 0.6), u2=(-1.0, 1.0))  # a steering gait
+    tr = gait.trajectory(cycles, n_per_cycle=40)
+    end = tr.pose[-1].copy()
+    end[2] = se2.wrap(end[2])
+    np.testing.assert_allclose(end, gait.net_displacement(cycles=cycles), atol=1e-12)
+    # and it is the repeated group product
+    z, acc = gait.net_displacement(), np.zeros(3)
+    for _ in range(cycles):
+        acc = se2.compose(acc, z)
+    np.testing.assert_allclose(gait.net_displacement(cycles=cycles), acc, atol=1e-12)
+
+
+def test_sum_approximation_is_exact_without_rotation_only():
+    fwd = gg.TwoBeatGait("trot", u1=(0.5, 0.5))
+    np.testing.assert_allclose(fwd.sum_approximation(), fwd.net_displacement(), atol=1e-12)
+    steer = gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(-1.0, 1.0))  # labelled gait 6
+    za, zb = steer.subgait_displacements()
+    assert abs(za[2]) > 1e-3
+    np.testing.assert_allclose(steer.sum_approximation(), za + zb, atol=1e-15)
+    assert np.abs(steer.sum_approximation()[:2] - steer.net_displacement()[:2]).max() > 1e-2
+    # rotations add either way
+    assert steer.sum_approximation()[2] == pytest.approx(steer.net_displacement()[2], abs=1e-12)
+
+
+# --------------------------------------------------------------------------- trajectories
+@pytest.fixture(scope="module")
+def steer_traj():
+    gait = gg.TwoBeatGait("trot", u1=(0.8, 1.0), u2=(0.5, -0.5))
+    return gait, gait.trajectory(cycles=3, n_per_cycle=120)
+
+
+def test_contact_state_follows_the_phase(steer_traj):
+    _, tr = steer_traj
+    phase = np.mod(tr.tau, 2 * np.pi)
+    first = phase < np.pi
+    np.testing.assert_array_equal(tr.contact[:, 0], first)  # leg 1 (S13)
+    np.testing.assert_array_equal(tr.contact[:, 2], first)  # leg 3
+    np.testing.assert_array_equal(tr.contact[:, 1], ~first)  # leg 2 (S24)
+    np.testing.assert_array_equal(tr.contact[:, 3], ~first)
+
+
+def test_pinned_feet_stay_fixed_in_the_world_during_each_stance(steer_traj):
+    _, tr = steer_traj
+    quad = gg.rigid_quadruped()
+    feet = se2.act(tr.pose[:, None, :], quad.foot_positions(tr.alpha))  # independent of tr.feet
+    np.testing.assert_allclose(feet, tr.feet, atol=1e-12)
+    half = np.floor(tr.tau / np.pi + 1e-12).astype(int)  # which half-cycle each sample is in
+    checked = 0
+    for h in np.unique(half[:-1]):
+        legs = (0, 2) if h % 2 == 0 else (1, 3)
+        # the stance of this half runs from the first sample of the half to the first of the next
+        idx = np.nonzero((half == h) | (half == h + 1))[0]
+        idx = idx[: np.count_nonzero(half == h) + 1]
+        for leg in legs:
+            p = feet[idx, leg]
+            assert np.abs(p - p[0]).max() < 1e-9
+            checked += 1
+    assert checked == 2 * 6
+
+
+def test_swing_pair_retraces_its_stance_path(steer_traj):
+    gait, _ = steer_traj
+    tau = np.linspace(0, np.pi, 17)
+    for sg in gait.subgaits:
+        np.testing.assert_allclose(sg.shape(tau), sg.shape(2 * np.pi - tau), atol=1e-12)
+        np.testing.assert_allclose(sg.shape(0.0), sg.alpha_0, atol=1e-12)
+        np.testing.assert_allclose(sg.shape(np.pi), sg.alpha_pi, atol=1e-12)
+
+
+def test_shapes_repeat_each_cycle(steer_traj):
+    _, tr = steer_traj
+    n = 120
+    np.testing.assert_allclose(tr.alpha[0], tr.alpha[-1], atol=1e-12)
+    np.testing.assert_allclose(tr.alpha[:n], tr.alpha[n:2 * n], atol=1e-12)
+
+
+def test_body_follows_the_standing_pair_in_each_half(steer_traj):
+    gait, tr = steer_traj
+    za, zb = gait.subgait_displacements()
+    n = 120
+    half = n // 2
+    # the pose at tau = pi is the start composed with S13's displacement, and it then moves
+    # with S24 only; the pose during [0, pi) does not depend on S24 at all.
+    np.testing.assert_allclose(tr.pose[half], za, atol=1e-12)
+    other = gg.TwoBeatGait("trot", u1=(gait.u1[0], -0.3), u2=(gait.u2[0], 0.9)).trajectory(1, n)
+    np.testing.assert_allclose(other.pose[: half + 1], tr.pose[: half + 1], atol=1e-12)
+    np.testing.assert_allclose(tr.pose[n], se2.compose(za, zb), atol=1e-12)
+
+
+def test_stance_pose_matches_ode_integration_mid_stance():
+    sg = gg.TwoBeatGait("trot", u1=(0.9, 1.0), u2=(0.4, -0.6)).subgaits[0]
+    a, g = gg.integrate_stance(sg.stance, sg.alpha_0, 0.5 * sg.path_length)
+    np.testing.assert_allclose(sg.stance_pose(np.pi / 2), g, atol=1e-9)
+    np.testing.assert_allclose(sg.shape(np.pi / 2), a, atol=1e-9)
+
+
+def test_composite_continues_from_the_last_pose():
+    g1 = gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(-1.0, 1.0))
+    g2 = gg.TwoBeatGait("trot", u1=(-1.0, 1.0), u2=(0.5, 0.5))
+    g0 = np.array([0.3, -0.2, 0.4])
+    tr = gg.composite([(g1, 2), (g2, 3)], n_per_cycle=30, g0=g0)
+    expect = se2.compose(se2.compose(g0, g1.net_displacement(2)), g2.net_displacement(3))
+    end = tr.pose[-1].copy()
+    end[2] = se2.wrap(end[2])
+    np.testing.assert_allclose(end, expect, atol=1e-12)
+    assert set(tr.segment.tolist()) == {0, 1}
+    assert np.all(np.diff(tr.tau) > 0)
+    assert np.abs(np.diff(tr.pose[:, 2])).max() < 0.2  # theta is continuous across the join
+
+
+# --------------------------------------------------------------------------- turning radius
+def test_turning_radius_of_a_constant_twist_is_speed_over_rate():
+    for v, w in [(1.0, 0.5), (0.3, -0.2), (2.0, 1e-3)]:
+        z = se2.exp(np.array([v, 0.0, w]))
+        assert float(gg.turning_radius(z)) == pytest.approx(v / w, rel=1e-9)
+
+
+def test_turning_radius_is_infinite_without_rotation(trot):
+    assert trot.turning_radius() == np.inf
+    assert gg.TwoBeatGait("trot", u1=(-1.0, 1.0)).turning_radius() == np.inf
+
+
+def _fit_circle(p):
+    """Least-squares circle ``x^2 + y^2 + D x + E y + F = 0`` through points ``p (n, 2)``."""
+    M = np.c_[p, np.ones(len(p))]
+    D, E, F = np.linalg.lstsq(M, -(p ** 2).sum(1), rcond=None)[0]
+    centre = -np.array([D, E]) / 2
+    return centre, np.sqrt(centre @ centre - F)
+
+
+@pytest.mark.parametrize("u1,u2", [((1.0, 1.0), (-1.0, 1.0)), ((-1.0, 1.0), (0.5, 0.5)),
+                                   ((0.6, 0.9), (0.3, -0.8))])
+def test_per_cycle_positions_lie_on_circle_of_turning_radius(u1, u2):
+    gait = gg.TwoBeatGait("trot", u1=u1, u2=u2)
+    r = gait.turning_radius()
+    assert np.isfinite(r)
+    n = 20
+    tr = gait.trajectory(cycles=6, n_per_cycle=n)
+    p = tr.pose[::n, :2]  # body position after each cycle (7 points)
+    centre, radius = _fit_circle(p)
+    assert radius == pytest.approx(abs(r), rel=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(p - centre, axis=1), abs(r), rtol=1e-9)
+    # the sign: each cycle turns the positions about the centre by z_theta (anticlockwise for r > 0)
+    th = gait.net_displacement()[2]
+    assert np.sign(th) == np.sign(r)
+    np.testing.assert_allclose((se2.rot(th) @ (p[:-1] - centre).T).T, p[1:] - centre, atol=1e-9)
+
+
+# --------------------------------------------------------------------------- bound and pace
+def test_bound_forward_has_no_rotation_and_no_lateral_motion():
+    za, zb = gg.TwoBeatGait("bound").subgait_displacements()
+    z = gg.TwoBeatGait("bound").net_displacement()
+    assert abs(z[0]) < TOL and abs(z[2]) < TOL and z[1] > 0
+    assert abs(za[2]) < TOL and abs(zb[2]) < TOL
+
+
+def test_bound_subgaits_do_not_rotate_without_slide(rng):
+    # F and the direction between the front (or hind) feet are symmetric under swapping the
+    # two leg angles, and the reference shapes lie on that swap's fixed line alpha_i = alpha_j
+    u = rng.uniform(-1, 1, 20)
+    _, za, zb = gg.net_displacements("bound", u, u[::-1], 0.0, 0.0)
+    assert np.abs(za[:, 2]).max() < TOL and np.abs(zb[:, 2]).max() < TOL
+
+
+def test_bound_hind_subgait_is_fore_aft_mirror_of_front_with_reversed_inputs(rng):
+    # the y-mirror maps legs 1 <-> 4, 2 <-> 3 and alpha -> -alpha: S12 onto S34, reversing the
+    # flow direction (the map is orientation reversing), so u -> -u
+    u = rng.uniform(-1, 1, size=(30, 2))
+    _, za, _ = gg.net_displacements("bound", -u[:, 0], 0.0, -u[:, 1], 0.0)
+    _, _, zb = gg.net_displacements("bound", 0.0, u[:, 0], 0.0, u[:, 1])
+    np.testing.assert_allclose(zb, za * Y_MIRROR, atol=1e-11)
+
+
+def test_bound_x_mirror_maps_gait_to_reversed_inputs_about_mirrored_references(rng):
+    # the x-mirror maps legs 1 <-> 2, 3 <-> 4 and alpha -> -alpha: each bound pair onto itself
+    # with (alpha_i, alpha_j) -> (-alpha_j, -alpha_i), orientation reversing
+    refs = [sg.alpha_star for sg in gg.TwoBeatGait("bound").subgaits]
+    mirrored = [-r[::-1] for r in refs]
+    for u in rng.uniform(-1, 1, size=(5, 4)):
+        z = gg.net_displacements("bound", *u)[0]
+        zm = gg.net_displacements("bound", *(-u), alpha_star=mirrored)[0]
+        np.testing.assert_allclose(zm, z * X_MIRROR, atol=1e-11)
+
+
+def test_pace_subgaits_rotate_and_forward_inputs_cancel_rotation():
+    gait = gg.TwoBeatGait("pace", u1=(1.0, 1.0))
+    za, zb = gait.subgait_displacements()
+    assert abs(za[2]) > 0.05 and abs(zb[2]) > 0.05
+    assert abs(gait.net_displacement()[2]) < TOL
+
+
+def test_pace_s14_subgait_is_x_mirror_of_s23_for_same_inputs(rng):
+    # x-mirror: leg 2 -> 1, 3 -> 4, alpha -> -alpha maps S23 onto S14 preserving orientation,
+    # and the default references are mirror images, so the same inputs give mirrored motion
+    u = rng.uniform(-1, 1, size=(30, 2))
+    _, za, _ = gg.net_displacements("pace", u[:, 0], 0.0, u[:, 1], 0.0)
+    _, _, zb = gg.net_displacements("pace", 0.0, u[:, 0], 0.0, u[:, 1])
+    np.testing.assert_allclose(zb, za * X_MIRROR, atol=1e-12)
+
+
+# --------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kw,value", [({"u1": (2.0, 1.0)}, "2"), ({"u2": (0.0, -1.5)}, "-1.5")])
+def test_out_of_range_input_names_value_and_range(kw, value):
+    with pytest.raises(gg.InputRangeError) as e:
+        gg.TwoBeatGait("trot", **kw)
+    msg = str(e.value)
+    assert value in msg and "[-1, 1]" in msg
+
+
+def test_out_of_range_allowed_on_request():
+    z = gg.TwoBeatGait("trot", u1=(1.2, 1.2), allow_out_of_range=True).net_displacement()
+    assert z[1] > gg.TwoBeatGait("trot").net_displacement()[1]
+    z2 = gg.net_displacements("trot", 1.2, 1.2, allow_out_of_range=True)[0]
+    np.testing.assert_allclose(z, z2, atol=1e-12)
+    with pytest.raises(gg.InputRangeError):
+        gg.net_displacements("trot", 1.2, 1.2)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_inputs_are_rejected(bad):
+    with pytest.raises(gg.InputRangeError):
+        gg.TwoBeatGait("trot", u1=(bad, 1.0))
+    with pytest.raises(gg.InputRangeError):
+        gg.net_displacements("trot", 1.0, 1.0, 0.0, bad)
+
+
+@pytest.mark.parametrize("t", [2.0, 3.0])
+def test_too_long_stance_raises_swing_limit_error(t):
+    with pytest.raises(gg.SwingLimitError):
+        gg.TwoBeatGait("trot", t0=t, tpi=t)
+    with pytest.raises(gg.SwingLimitError):
+        gg.net_displacements("trot", 1.0, 1.0, t0=t, tpi=t)
+
+
+def test_slide_beyond_the_window_raises_swing_limit_error():
+    s13 = stance_13_24()[0]
+    with pytest.raises(gg.SwingLimitError):
+        gg.Subgait(s13, u1=1.0, u2=1.0, sigma=1.5)
+
+
+def test_reference_on_a_singular_shape_raises():
+    s13 = stance_13_24()[0]
+    with pytest.raises(gg.SingularShapeError):
+        gg.Subgait(s13, alpha_star=(np.pi / 4, np.pi / 4))
+
+
+def test_unknown_gait_name_raises():
+    with pytest.raises(gg.UnknownLegError, match="gallop"):
+        gg.TwoBeatGait("gallop")
+    with pytest.raises(gg.UnknownLegError):
+        gg.net_displacements("gallop")
+
+
+def test_errors_share_the_geogait_base_class():
+    for cls in (gg.InputRangeError, gg.SwingLimitError, gg.SingularShapeError, gg.UnknownLegError):
+        assert issubclass(cls, gg.GeogaitError)
+
+
+def test_trajectory_rejects_zero_cycles(trot):
+    with pytest.raises(gg.InputRangeError):
+        trot.trajectory(cycles=0)
