@@ -1,0 +1,194 @@
+"""Tests of geogait.control: displacement fields, gain families and the labelled gaits file."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import geogait as gg
+from geogait import control, se2
+
+
+# --------------------------------------------------------------------------- fields
+def test_scaling_field_shapes_and_grid_orientation():
+    f = control.scaling_field(grid=7)
+    assert f.subspace == "scaling" and f.gait == "trot"
+    assert f.a.shape == f.b.shape == (7, 7)
+    assert f.z.shape == f.z_sum.shape == (7, 7, 3)
+    g = np.linspace(-1, 1, 7)
+    np.testing.assert_array_equal(f.a[:, 0], g)  # a varies along axis 0
+    np.testing.assert_array_equal(f.b[0, :], g)
+    i, j = 1, 5
+    gait = gg.TwoBeatGait("trot", u1=(f.a[i, j], f.b[i, j]))
+    np.testing.assert_allclose(f.z[i, j], gait.net_displacement(), atol=1e-12)
+    np.testing.assert_allclose(f.z_sum[i, j], gait.sum_approximation(), atol=1e-12)
+
+
+def test_sliding_field_shapes_and_fixed_scalings():
+    grid = np.array([-1.0, -0.2, 0.5, 1.0])
+    f = control.sliding_field(u1=(-1.0, 1.0), grid=grid)
+    assert f.subspace == "sliding" and f.fixed == (-1.0, 1.0)
+    assert f.z.shape == (4, 4, 3)
+    gait = gg.TwoBeatGait("trot", u1=(-1.0, 1.0), u2=(f.a[2, 1], f.b[2, 1]))
+    np.testing.assert_allclose(f.z[2, 1], gait.net_displacement(), atol=1e-12)
+
+
+def test_scaling_field_never_rotates():
+    f = control.scaling_field(grid=15)
+    assert np.abs(f.z[..., 2]).max() < 1e-10
+
+
+@pytest.mark.parametrize("grid", [1, 0, [0.5]])
+def test_field_grid_needs_two_points(grid):
+    with pytest.raises(gg.InputRangeError):
+        control.scaling_field(grid=grid)
+
+
+# --------------------------------------------------------------------------- gain families
+def test_speed_gains_lie_on_the_speed_axis():
+    u = control.speed_gains([0.1, 0.4, 0.7])
+    assert u.shape == (3, 2)
+    np.testing.assert_array_equal(u[:, 0], u[:, 1])
+
+
+@pytest.mark.parametrize("a", [0.1, 0.4, 0.7])
+def test_direction_gains_lie_on_circle_of_radius_a(a):
+    delta, u = control.direction_gains(a, n=36)
+    assert delta.shape == (36,) and u.shape == (36, 2)
+    np.testing.assert_allclose(np.linalg.norm(u, axis=1), a, atol=1e-15)
+    np.testing.assert_allclose(np.arctan2(u[:, 1], u[:, 0]), se2.wrap(delta), atol=1e-12)
+
+
+def test_direction_gains_radius_outside_unit_interval_raises():
+    with pytest.raises(gg.InputRangeError):
+        control.direction_gains(1.5)
+
+
+@pytest.mark.parametrize("a", [0.1, 0.4, 0.7])
+def test_trot_is_anisotropic_longitudinal_beats_lateral(a):
+    r = control.anisotropy("trot", a=a, n=72)
+    assert r["ratio"] > 1
+    # independent check of the extremes: the largest |y| and |x| over the circle, each gait
+    # built on its own
+    delta, u = control.direction_gains(a, 72)
+    z = np.array([gg.TwoBeatGait("trot", u1=ui).net_displacement() for ui in u[::6]])
+    assert np.abs(z[:, 1]).max() <= r["max_abs_y"] + 1e-12
+    assert np.abs(z[:, 0]).max() <= r["max_abs_x"] + 1e-12
+    assert r["ratio"] == pytest.approx(r["max_abs_y"] / r["max_abs_x"])
+
+
+# --------------------------------------------------------------------------- labelled gaits
+def test_speed_gaits_1_to_3_are_ordered_slowest_to_fastest():
+    recs = control.labelled_gaits([1, 2, 3])
+    z = np.array([control.gait_from_record(r).net_displacement() for r in recs])
+    assert np.all(np.abs(z[:, [0, 2]]) < 1e-10)
+    assert np.all(z[:, 1] > 0) and np.all(np.diff(z[:, 1]) > 0)
+
+
+def test_labelled_gaits_file_has_labels_1_to_15():
+    assert [r["label"] for r in control.labelled_gaits()] == list(range(1, 16))
+
+
+def test_unknown_label_raises_data_file_error():
+    with pytest.raises(gg.DataFileError):
+        control.labelled_gaits([99])
+
+
+def _write(tmp_path, doc, text=None):
+    p = tmp_path / "gaits.json"
+    p.write_text(text if text is not None else json.dumps(doc))
+    return p
+
+
+def _good_doc():
+    return json.loads((control.DATA_DIR / "gaits.json").read_text())
+
+
+def test_load_gaits_reads_a_valid_copy(tmp_path):
+    p = _write(tmp_path, _good_doc())
+    assert len(control.load_gaits(p)["gaits"]) == 15
+
+
+def test_load_gaits_missing_file_raises(tmp_path):
+    with pytest.raises(gg.DataFileError, match="does not exist"):
+        control.load_gaits(tmp_path / "nope.json")
+
+
+def test_load_gaits_malformed_json_raises(tmp_path):
+    with pytest.raises(gg.DataFileError):
+        control.load_gaits(_write(tmp_path, None, text="{not json"))
+
+
+def test_load_gaits_wrong_version_raises(tmp_path):
+    doc = _good_doc()
+    doc["version"] = 999
+    with pytest.raises(gg.DataFileError):
+        control.load_gaits(_write(tmp_path, doc))
+
+
+def test_load_gaits_wrong_schema_raises(tmp_path):
+    doc = _good_doc()
+    doc["schema"] = "something.else"
+    with pytest.raises(gg.DataFileError):
+        control.load_gaits(_write(tmp_path, doc))
+
+
+def test_load_gaits_malformed_record_raises(tmp_path):
+    doc = _good_doc()
+    doc["gaits"][3]["u1"] = [1.0]
+    with pytest.raises(gg.DataFileError):
+        control.load_gaits(_write(tmp_path, doc))
+    doc = _good_doc()
+    del doc["gaits"][0]["cycles"]
+    with pytest.raises(gg.DataFileError):
+        control.load_gaits(_write(tmp_path, doc))
+
+
+def test_data_file_error_is_a_geogait_error():
+    assert issubclass(gg.DataFileError, gg.GeogaitError)
+
+
+# --------------------------------------------------------------------------- steering composite
+@pytest.fixture(scope="module")
+def steering():
+    return control.steering_composite(n_per_cycle=20)
+
+
+def test_steering_composite_covers_gaits_4_to_15_three_cycles_each(steering):
+    tr, recs = steering
+    assert [r["label"] for r in recs] == list(range(4, 16))
+    assert sorted(set(tr.segment.tolist())) == list(range(12))
+    for k in range(12):
+        cycles = np.unique(tr.cycle[tr.segment == k])
+        assert len(cycles) == 3
+    assert tr.cycle.max() == 12 * 3 - 1
+
+
+def test_steering_composite_ends_at_product_of_each_gaits_cycles(steering):
+    tr, recs = steering
+    g = np.zeros(3)
+    for r in recs:
+        g = se2.compose(g, control.gait_from_record(r).net_displacement(cycles=int(r["cycles"])))
+    end = tr.pose[-1].copy()
+    end[2] = se2.wrap(end[2])
+    np.testing.assert_allclose(end, g, atol=1e-10)
+
+
+def test_steering_gaits_turn_and_straight_ones_do_not():
+    recs = {r["label"]: r for r in control.labelled_gaits()}
+    for lab in (4, 9, 10, 15):
+        assert control.gait_from_record(recs[lab]).turning_radius() == np.inf
+    for lab in (5, 6, 7, 8, 11, 12, 13, 14):
+        assert np.isfinite(control.gait_from_record(recs[lab]).turning_radius())
+    # opposite slides steer to opposite sides: the x-mirror of gait 5 is gait 7's subgaits in
+    # the other order (S24 first), which turns by the same angle but about another centre,
+    # so only the rotation (not the radius) of gait 7 itself is the mirror of gait 5's
+    z5 = control.gait_from_record(recs[5]).net_displacement()
+    g7 = control.gait_from_record(recs[7])
+    za7, zb7 = g7.subgait_displacements()
+    assert g7.net_displacement()[2] == pytest.approx(-z5[2], abs=1e-12)
+    np.testing.assert_allclose(se2.compose(zb7, za7), z5 * np.array([-1.0, 1.0, -1.0]), atol=1e-12)
+    assert float(gg.turning_radius(se2.compose(zb7, za7))) == pytest.approx(
+        -control.gait_from_record(recs[5]).turning_radius(), rel=1e-9)
