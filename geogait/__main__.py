@@ -1,0 +1,8 @@
+"""Entry point of ``python -m geogait`` (see :mod:`geogait.cli`)."""
+
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

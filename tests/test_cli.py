@@ -1,0 +1,233 @@
+"""Tests of the command line (geogait.cli, python -m geogait)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import geogait as gg
+from geogait import cli, control, se2
+
+
+def run(capsys, *argv):
+    """Run ``geogait.cli.main(argv)`` in-process; return (exit code, stdout, stderr)."""
+    code = cli.main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+# --------------------------------------------------------------------------- help
+@pytest.mark.parametrize("command", ["displacement", "field", "trajectory", "gaits"])
+def test_every_subcommand_has_help(capsys, command):
+    code, out, _ = run(capsys, command, "--help")
+    assert code == 0 and "usage:" in out and command in out
+
+
+def test_top_level_help_lists_the_subcommands(capsys):
+    code, out, _ = run(capsys, "--help")
+    assert code == 0
+    for command in ("displacement", "field", "trajectory", "gaits"):
+        assert command in out
+
+
+# --------------------------------------------------------------------------- displacement
+def test_displacement_json_matches_the_library(capsys):
+    code, out, _ = run(capsys, "displacement", "--gait", "trot", "--scale", "1", "0.6",
+                       "--slide", "-1", "1", "--cycles", "3", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    gait = gg.TwoBeatGait("trot", u1=(1.0, 0.6), u2=(-1.0, 1.0))
+    za, zb = gait.subgait_displacements()
+    assert rep["gait"] == "trot" and rep["cycles"] == 3
+    assert rep["inputs"]["u1"] == [1.0, 0.6] and rep["inputs"]["u2"] == [-1.0, 1.0]
+    np.testing.assert_allclose(rep["net_displacement"], se2.compose(za, zb), atol=1e-12)
+    np.testing.assert_allclose(rep["net_displacement_cycles"], gait.net_displacement(3), atol=1e-12)
+    np.testing.assert_allclose(rep["subgaits"]["S13"], za, atol=1e-12)
+    np.testing.assert_allclose(rep["subgaits"]["S24"], zb, atol=1e-12)
+    np.testing.assert_allclose(rep["sum_approximation"], za + zb, atol=1e-12)
+    assert rep["turning_radius"] == pytest.approx(gait.turning_radius(), rel=1e-12)
+
+
+def test_displacement_json_turning_radius_is_null_without_rotation(capsys):
+    code, out, _ = run(capsys, "displacement", "--json")
+    rep = json.loads(out)
+    assert code == 0 and rep["turning_radius"] is None
+    assert abs(rep["net_displacement"][0]) < 1e-10 and rep["net_displacement"][1] > 0
+
+
+def test_displacement_human_readable_names_each_quantity(capsys):
+    code, out, _ = run(capsys, "displacement", "--scale", "-1", "1")
+    assert code == 0
+    for word in ("net displacement", "S13", "S24", "sum approximation", "turning radius"):
+        assert word in out
+    x = gg.TwoBeatGait("trot", u1=(-1.0, 1.0)).net_displacement()[0]
+    assert f"x = {x:+.6f}" in out
+
+
+@pytest.mark.parametrize("name,pairs", [("bound", ("S12", "S34")), ("pace", ("S23", "S14"))])
+def test_displacement_of_bound_and_pace(capsys, name, pairs):
+    code, out, _ = run(capsys, "displacement", "--gait", name, "--json")
+    rep = json.loads(out)
+    assert code == 0 and set(rep["subgaits"]) == set(pairs)
+    np.testing.assert_allclose(rep["net_displacement"], gg.TwoBeatGait(name).net_displacement(),
+                               atol=1e-12)
+
+
+def test_out_of_range_allowed_with_flag(capsys):
+    code, out, _ = run(capsys, "displacement", "--scale", "1.2", "1.2", "--allow-out-of-range",
+                       "--json")
+    assert code == 0
+    ref = gg.TwoBeatGait("trot", u1=(1.2, 1.2), allow_out_of_range=True).net_displacement()
+    np.testing.assert_allclose(json.loads(out)["net_displacement"], ref, atol=1e-12)
+
+
+# --------------------------------------------------------------------------- field
+def test_field_csv_matches_scaling_field(capsys, tmp_path):
+    out = tmp_path / "field.csv"
+    code, _, _ = run(capsys, "field", "--subspace", "scaling", "--grid", "5", "--slide", "0.5",
+                     "-0.5", "--out", str(out))
+    assert code == 0
+    header, data = read_csv(out)
+    assert header == ["u_a", "u_b", "x", "y", "theta"]
+    f = control.scaling_field(grid=5, u2=(0.5, -0.5))
+    assert data.shape == (25, 5)
+    np.testing.assert_allclose(data[:, :2], np.c_[f.a.ravel(), f.b.ravel()], atol=0)
+    np.testing.assert_allclose(data[:, 2:], f.z.reshape(-1, 3), atol=1e-15)
+    assert not list(tmp_path.glob("*.tmp"))  # the temporary file was renamed
+
+
+def test_field_npz_has_arrays_and_metadata(capsys, tmp_path):
+    out = tmp_path / "field.npz"
+    code, _, _ = run(capsys, "field", "--subspace", "sliding", "--grid", "4", "--scale", "-1", "1",
+                     "--out", str(out))
+    assert code == 0
+    with np.load(out) as d:
+        meta = json.loads(str(d["metadata"]))
+        f = control.sliding_field(u1=(-1.0, 1.0), grid=4)
+        np.testing.assert_array_equal(d["a"], f.a)
+        np.testing.assert_array_equal(d["b"], f.b)
+        np.testing.assert_allclose(d["z"], f.z, atol=1e-15)
+    assert meta["geogait_version"] == gg.__version__
+    assert meta["subspace"] == "sliding" and meta["fixed"] == [-1.0, 1.0] and meta["grid"] == 4
+    assert meta["sigma"] == gg.gaits.SIGMA
+
+
+def test_field_rejects_the_wrong_fixed_input(capsys, tmp_path):
+    code, _, err = run(capsys, "field", "--subspace", "scaling", "--scale", "1", "1",
+                       "--out", str(tmp_path / "f.csv"))
+    assert code == 2 and err.count("\n") == 1
+
+
+def test_field_rejects_unknown_extension(capsys, tmp_path):
+    code, _, err = run(capsys, "field", "--out", str(tmp_path / "f.txt"))
+    assert code == 2 and ".csv or .npz" in err
+    assert not (tmp_path / "f.txt").exists()
+
+
+# --------------------------------------------------------------------------- trajectory
+def test_trajectory_csv_matches_the_library(capsys, tmp_path):
+    out = tmp_path / "traj.csv"
+    code, _, _ = run(capsys, "trajectory", "--scale", "1", "0.8", "--slide", "0.3", "-0.3",
+                     "--cycles", "2", "--samples", "20", "--out", str(out))
+    assert code == 0
+    header, data = read_csv(out)
+    assert header == (["tau", "cycle", "x", "y", "theta"] + [f"alpha_{k}" for k in range(1, 5)]
+                      + [f"contact_{k}" for k in range(1, 5)])
+    tr = gg.TwoBeatGait("trot", u1=(1.0, 0.8), u2=(0.3, -0.3)).trajectory(2, 20)
+    assert data.shape == (len(tr), 13)
+    np.testing.assert_allclose(data[:, 0], tr.tau, atol=0)
+    np.testing.assert_array_equal(data[:, 1], tr.cycle)
+    np.testing.assert_allclose(data[:, 2:5], tr.pose, atol=0)
+    np.testing.assert_allclose(data[:, 5:9], tr.alpha, atol=0)
+    np.testing.assert_array_equal(data[:, 9:].astype(bool), tr.contact)
+
+
+def test_trajectory_labels_build_the_steering_composite(capsys, tmp_path):
+    out = tmp_path / "steer.csv"
+    code, _, _ = run(capsys, "trajectory", "--labels", "4-15", "--samples", "10", "--out", str(out))
+    assert code == 0
+    _, data = read_csv(out)
+    tr, recs = control.steering_composite(range(4, 16), n_per_cycle=10)
+    assert data.shape[0] == len(tr)
+    assert int(data[:, 1].max()) == sum(int(r["cycles"]) for r in recs) - 1
+    np.testing.assert_allclose(data[-1, 2:5], tr.pose[-1], atol=0)
+
+
+def test_trajectory_to_stdout(capsys):
+    code, out, _ = run(capsys, "trajectory", "--samples", "4")
+    lines = out.strip().splitlines()
+    assert code == 0 and lines[0].startswith("tau,cycle,x,y,theta") and len(lines) == 1 + 4 + 1
+
+
+def test_parse_labels_accepts_ranges_and_lists():
+    assert cli.parse_labels("4-6,9") == [4, 5, 6, 9]
+    assert cli.parse_labels("7") == [7]
+
+
+# --------------------------------------------------------------------------- gaits
+def test_gaits_json_lists_the_data_file(capsys):
+    code, out, _ = run(capsys, "gaits", "--json")
+    assert code == 0 and json.loads(out) == control.labelled_gaits()
+
+
+def test_gaits_table_has_one_row_per_gait(capsys):
+    code, out, _ = run(capsys, "gaits")
+    assert code == 0 and len(out.strip().splitlines()) == 1 + 15
+
+
+# --------------------------------------------------------------------------- errors
+@pytest.mark.parametrize("argv", [
+    ["displacement", "--scale", "2", "1"],
+    ["displacement", "--slide", "0", "nan"],
+    ["displacement", "--gait", "gallop"],
+    ["displacement", "--cycles", "0"],
+    ["displacement", "--scale", "1"],
+    ["field", "--grid", "1", "--out", "unused.csv"],
+    ["trajectory", "--labels", "x-y"],
+    ["trajectory", "--labels", "99"],
+    ["nonsense"],
+    [],
+])
+def test_bad_arguments_exit_2_with_one_line_error(capsys, tmp_path, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert err.count("\n") == 1 and "error:" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_out_of_range_error_names_the_value(capsys):
+    _, _, err = run(capsys, "displacement", "--scale", "2", "1")
+    assert err.startswith("geogait: error:") and "2" in err and "[-1, 1]" in err
+
+
+def test_swing_limit_error_is_reported_not_raised(capsys):
+    code, _, err = run(capsys, "displacement", "--scale", "5", "5", "--allow-out-of-range")
+    assert code == 2 and "swing limits" in err
+
+
+# --------------------------------------------------------------------------- real process
+def test_python_m_geogait_runs_in_a_subprocess(repo_root):
+    res = subprocess.run([sys.executable, "-m", "geogait", "displacement", "--json"],
+                         capture_output=True, text=True, cwd=repo_root, timeout=120)
+    assert res.returncode == 0, res.stderr
+    z = json.loads(res.stdout)["net_displacement"]
+    np.testing.assert_allclose(z, gg.TwoBeatGait("trot").net_displacement(), atol=1e-12)
+
+
+def test_python_m_geogait_bad_argument_exits_2_without_traceback(repo_root):
+    res = subprocess.run([sys.executable, "-m", "geogait", "displacement", "--scale", "2", "1"],
+                         capture_output=True, text=True, cwd=repo_root, timeout=120)
+    assert res.returncode == 2
+    assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr and res.stdout == ""
