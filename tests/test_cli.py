@@ -231,3 +231,22 @@ def test_python_m_geogait_bad_argument_exits_2_without_traceback(repo_root):
                          capture_output=True, text=True, cwd=repo_root, timeout=120)
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "Traceback" not in res.stderr and res.stdout == ""
+
+
+# --------------------------------------------------------------------------- recording hook
+def test_record_subcommands_come_from_cli_record_when_present(capsys, monkeypatch):
+    import types
+
+    fake = types.ModuleType("geogait.cli_record")
+    calls = []
+
+    def add_parsers(sub):
+        p = sub.add_parser("record", help="fake record")
+        p.add_argument("--out", default="x.rrd")
+        p.set_defaults(func=lambda args: calls.append(args.out) or 0)
+
+    fake.add_parsers = add_parsers
+    monkeypatch.setitem(sys.modules, "geogait.cli_record", fake)
+    monkeypatch.setattr(gg, "cli_record", fake, raising=False)
+    code, _, _ = run(capsys, "record", "--out", "a.rrd")
+    assert code == 0 and calls == ["a.rrd"]
