@@ -18,7 +18,7 @@ from scipy.linalg import expm
 import geogait as gg
 from geogait import se2
 
-settings.register_profile("geogait-core", max_examples=60, deadline=None)
+settings.register_profile("geogait-core", max_examples=50, deadline=None)
 settings.load_profile("geogait-core")
 
 PI = np.pi

@@ -1,0 +1,288 @@
+"""Flows, level curves and stance motion (geogait.flows): three independent routes must agree.
+
+1. :func:`geogait.flows.integrate_stance` integrates ``xi = -A alpha_dot`` on SE(2);
+2. :meth:`StancePair.stance_displacement` is the closed-form holonomy of the pinned feet;
+3. the pinned feet themselves: after a stance both feet must sit where they started in the
+   world, ``act(g_end, p_k(alpha_end)) == act(g_0, p_k(alpha_0))``.
+
+A fourth, the tolerance cross-check, re-derives the stance ODE inside this file (its own
+foot geometry, its own grad F, its own pinned-feet solve for the body velocity) and solves it
+with ``solve_ivp`` at ``rtol = 1e-10``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import geogait as gg
+from geogait import se2
+from geogait.flows import LevelCurve, integrate_stance
+
+PI = np.pi
+QUAD = gg.rigid_quadruped()
+FB12 = gg.four_bar().stance(1, 2)
+LONG_HIND = gg.sprawled_quadruped(lengths=(1.0, 1.0, 1.5, 1.5), name="long hind legs")
+SKEWED = gg.sprawled_quadruped(
+    hips=((0.8, 1.2, 0.2), (-1.1, 0.9, PI - 0.3), (-0.9, -1.3, PI + 0.1), (1.2, -0.8, -0.25)),
+    lengths=(1.0, 1.2, 1.5, 0.9), name="skewed hips")
+
+# (stance, start shapes); arc lengths are chosen inside each level curve's window
+CASES = {
+    "four-bar S12": (FB12, [(0.5, 0.2), (0.9, -0.3)]),
+    "quadruped S13": (QUAD.stance(1, 3), [(0.0, 0.0), (0.3, -0.5)]),
+    "quadruped S24": (QUAD.stance(2, 4), [(0.0, 0.0), (0.6, 0.2)]),
+    "quadruped S12": (QUAD.stance(1, 2), [(-0.4, 0.6)]),
+    "quadruped S34": (QUAD.stance(3, 4), [(-0.4, 0.6)]),
+    "quadruped S23": (QUAD.stance(2, 3), [(0.3, -0.4), (-0.5, 0.5)]),
+    "quadruped S14": (QUAD.stance(1, 4), [(0.3, -0.4)]),
+    "long hind S13": (LONG_HIND.stance(1, 3), [(0.4, -0.3)]),
+    "long hind S24": (LONG_HIND.stance(2, 4), [(0.2, 0.1)]),
+    "skewed S13": (SKEWED.stance(1, 3), [(0.1, -0.2)]),
+    "skewed S23": (SKEWED.stance(2, 3), [(0.3, -0.4)]),
+}
+
+
+def arc_lengths(stance, a0):
+    """Signed arc lengths inside the window of the level curve through ``a0``."""
+    lo, hi = stance.level_set(a0).window
+    lo, hi = max(lo, -1.6), min(hi, 1.6)
+    return [0.95 * lo, 0.45, 0.95 * hi]
+
+
+def pinned_feet_world(stance, g, alpha):
+    """World positions ``(2, 2)`` of the pinned feet for body pose ``g`` and shape ``alpha``."""
+    return se2.act(g, stance.foot_positions(alpha))
+
+
+# ---------------------------------------------------------------- integrated vs closed form
+@pytest.mark.parametrize("name", CASES)
+def test_integrated_stance_matches_closed_form_and_keeps_feet_pinned(name):
+    s, starts = CASES[name]
+    worst = 0.0
+    for a0 in starts:
+        a0 = np.array(a0)
+        for t in arc_lengths(s, a0):
+            a1, z = integrate_stance(s, a0, t)
+            assert abs(s.F(a1) - s.F(a0)) < 1e-10
+            zc = s.stance_displacement(a0, a1)
+            err = np.r_[z[:2] - zc[:2], se2.wrap(z[2] - zc[2])]
+            worst = max(worst, np.max(np.abs(err)))
+            # third route: the feet did not move in the world (identity start pose)
+            np.testing.assert_allclose(pinned_feet_world(s, z, a1), s.foot_positions(a0),
+                                       atol=1e-9)
+    assert worst < 1e-9, worst
+
+
+@pytest.mark.parametrize("name", ["four-bar S12", "quadruped S13", "quadruped S23",
+                                  "long hind S13", "skewed S23"])
+def test_body_pose_along_the_path_matches_closed_form(name):
+    s, starts = CASES[name]
+    a0 = np.array(starts[-1])
+    g0 = np.array([0.7, -1.2, 2.5])
+    t = arc_lengths(s, a0)[0]
+    a1, g1, (sv, alpha, g) = integrate_stance(s, a0, t, g0=g0, n_eval=25)
+    assert sv.shape == (25,) and alpha.shape == (25, 2) and g.shape == (25, 3)
+    np.testing.assert_allclose(sv, np.linspace(0, t, 25), atol=1e-12)
+    np.testing.assert_allclose(alpha, s.flow(a0, sv), atol=1e-9)
+    closed = s.body_pose(alpha, a0, g0)
+    np.testing.assert_allclose(g[:, :2], closed[:, :2], atol=1e-9)
+    assert np.max(np.abs(se2.wrap(g[:, 2] - closed[:, 2]))) < 1e-9
+    # world feet stay put at every sample
+    for gk, ak in zip(g, alpha):
+        np.testing.assert_allclose(pinned_feet_world(s, gk, ak), pinned_feet_world(s, g0, a0),
+                                   atol=1e-9)
+    np.testing.assert_allclose(g1[:2], g[-1, :2], atol=1e-12)
+
+
+# ---------------------------------------------------------------- tolerance cross-check
+def _independent_rhs(stance, sign):
+    """Stance ODE from first principles: unit level-set flow and the pinned-feet body velocity."""
+    (li, lj) = stance.legs
+
+    def foot(leg, a):
+        psi = leg.hip[2] + a
+        return (np.array(leg.hip[:2]) + leg.length * np.array([np.cos(psi), np.sin(psi)]),
+                leg.length * np.array([-np.sin(psi), np.cos(psi)]))
+
+    def rhs(_s, y):
+        (pi, dpi), (pj, dpj) = foot(li, y[0]), foot(lj, y[1])
+        d = pi - pj
+        grad = 2 * np.array([d @ dpi, -(d @ dpj)])
+        ad = sign * np.array([grad[1], -grad[0]]) / np.linalg.norm(grad)
+        # each pinned foot: v + omega * (-p_y, p_x) + dp/dalpha * alpha_dot = 0 (body frame)
+        M = np.array([[1, 0, -pi[1]], [0, 1, pi[0]], [1, 0, -pj[1]], [0, 1, pj[0]]])
+        b = -np.r_[dpi * ad[0], dpj * ad[1]]
+        xi = np.linalg.lstsq(M, b, rcond=None)[0]
+        c, sn = np.cos(y[4]), np.sin(y[4])
+        return np.r_[ad, c * xi[0] - sn * xi[1], sn * xi[0] + c * xi[1], xi[2]]
+
+    return rhs
+
+
+@pytest.mark.parametrize("name, a0, t", [("quadruped S13", (0.0, 0.0), -1.6),
+                                         ("four-bar S12", (0.5, 0.2), 2.5),
+                                         ("long hind S13", (0.4, -0.3), 0.9)])
+def test_library_integration_agrees_with_independent_solve_ivp(name, a0, t):
+    s = CASES[name][0]
+    a1, z = integrate_stance(s, a0, t)
+    sol = solve_ivp(_independent_rhs(s, np.sign(t)), (0, abs(t)), np.r_[a0, 0, 0, 0],
+                    method="DOP853", rtol=1e-10, atol=1e-10)
+    y = sol.y[:, -1]
+    assert np.max(np.abs(a1 - y[:2])) < 1e-8
+    assert np.max(np.abs(z[:2] - y[2:4])) < 1e-8
+    assert abs(se2.wrap(z[2] - y[4])) < 1e-8
+
+
+# ---------------------------------------------------------------- closed loops (holonomy)
+@pytest.mark.parametrize("name, a0, check", [("four-bar S12", (0.5, 0.5), True),
+                                             ("four-bar S12", (-0.2, 0.9), True),
+                                             ("quadruped S13", (0.0, 0.0), False),
+                                             ("long hind S24", (0.2, 0.1), False)])
+def test_closed_loop_on_a_level_set_gives_zero_net_motion(name, a0, check):
+    s = CASES[name][0]
+    a0 = np.array(a0)
+    curve = s.level_set(a0)
+    if check:
+        assert curve.window == (-np.inf, np.inf)  # the whole level curve is in the window
+    a1, z = integrate_stance(s, a0, curve.period, check_window=check)
+    np.testing.assert_allclose(a1, a0, atol=1e-9)
+    assert np.max(np.abs(z)) < 1e-9
+    np.testing.assert_allclose(curve(curve.period), a0, atol=1e-10)
+    np.testing.assert_allclose(curve(-curve.period), a0, atol=1e-10)
+
+
+def test_level_curve_period_is_its_polyline_length():
+    curve = FB12.level_set([0.5, 0.5])
+    pts = curve.points(4000)
+    assert pts.shape == (4001, 2)
+    length = np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=-1))
+    assert length == pytest.approx(curve.period, rel=1e-6)
+
+
+# ---------------------------------------------------------------- flows and level curves
+@pytest.mark.parametrize("name, a0", [("four-bar S12", (0.5, 0.5)), ("quadruped S13", (0.3, -0.5)),
+                                      ("quadruped S23", (-0.5, 0.5))])
+def test_level_curve_equals_flow(name, a0):
+    s = CASES[name][0]
+    curve = s.level_set(a0)
+    t = np.array([-1.7 * curve.period, -2.1, -0.4, 0.0, 0.3, 1.9, 0.999 * curve.period,
+                  2.3 * curve.period])
+    np.testing.assert_allclose(curve(t), s.flow(a0, t), atol=1e-10)
+    np.testing.assert_allclose(s.F(curve(t)), s.F(a0), atol=1e-12)
+
+
+@pytest.mark.parametrize("name, a0", [("four-bar S12", (0.5, 0.2)), ("quadruped S24", (0.6, 0.2)),
+                                      ("skewed S13", (0.1, -0.2))])
+def test_flow_is_a_one_parameter_group(name, a0):
+    s = CASES[name][0]
+    for t1, t2 in [(0.7, 0.5), (-0.4, 1.3), (1.1, -2.0)]:
+        np.testing.assert_allclose(s.flow(s.flow(a0, t1), t2), s.flow(a0, t1 + t2), atol=1e-10)
+        np.testing.assert_allclose(s.flow(s.flow(a0, t1), -t1), a0, atol=1e-10)
+
+
+def test_flow_has_unit_speed_along_the_field():
+    s, a0, h = QUAD.stance(1, 3), np.array([0.2, 0.1]), 1e-4
+    v = (s.flow(a0, h) - s.flow(a0, -h)) / (2 * h)
+    np.testing.assert_allclose(v, s.flow_field(a0), atol=1e-7)
+
+
+# ---------------------------------------------------------------- reference points
+@pytest.mark.parametrize("pair", [(1, 3), (2, 4)])
+def test_trot_reference_point_is_origin_on_zero_theta_contour(pair):
+    s = QUAD.stance(*pair)
+    a = s.reference_point()
+    np.testing.assert_allclose(a, 0.0, atol=1e-12)
+    assert abs(s.panel(a)[2]) < 1e-12
+
+
+@pytest.mark.parametrize("pair, F_level, near", [((1, 3), 18.5, (0.0, 0.0)),
+                                                 ((2, 4), 21.0, (0.0, 0.0)),
+                                                 ((1, 3), 22.0, (0.3, 0.6)),
+                                                 ((1, 2), 14.0, (0.3, 0.3))])
+def test_reference_point_on_another_level(pair, F_level, near):
+    s = QUAD.stance(*pair)
+    a = s.reference_point(F_level=F_level, near=near)
+    assert abs(s.F(a) - F_level) < 1e-10
+    assert abs(s.panel(a)[2]) < 1e-10
+    assert s.in_window(a)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "library bug: on S23's level F = 6 the theta-panel is negative all along the in-window arc "
+    "(between -0.316 and -0.130), and reference_point() silently returns the out-of-window "
+    "root (0.2527, 3.3943) instead of raising, contrary to its docstring"))
+def test_reference_point_is_in_window_or_raises():
+    s = QUAD.stance(2, 3)
+    try:
+        a = s.reference_point(F_level=6.0)
+    except gg.GeogaitError:
+        return
+    assert s.in_window(a)
+
+
+# ---------------------------------------------------------------- errors
+def test_flow_from_a_singular_shape_raises():
+    with pytest.raises(gg.SingularShapeError, match="singular"):
+        FB12.flow([0.0, 0.0], 0.5)
+    with pytest.raises(gg.SingularShapeError):
+        FB12.level_set([0.0, 0.0])
+
+
+@pytest.mark.parametrize("t", [3.0, -3.0])
+def test_flow_on_a_separatrix_runs_into_a_saddle(t):
+    """S23's level through (0.3, 0.3) is F = 4: the diagonal alpha_2 = alpha_3, which ends in the
+    saddles at (pi/2, pi/2) and (-pi/2, -pi/2), 1.80 and 2.65 away along it."""
+    s = QUAD.stance(2, 3)
+    assert s.F([0.3, 0.3]) == pytest.approx(4.0, abs=1e-14)
+    with pytest.raises(gg.SingularShapeError, match="0.3"):
+        s.flow([0.3, 0.3], t)
+    with pytest.raises(gg.SingularShapeError):
+        integrate_stance(s, [0.3, 0.3], t, check_window=False)
+
+
+def test_level_curve_on_a_separatrix_raises():
+    with pytest.raises(gg.SingularShapeError):
+        LevelCurve(QUAD.stance(2, 3), [0.3, 0.3])
+
+
+def test_long_stance_leaving_the_swing_limits_raises():
+    s = QUAD.stance(1, 3)
+    lo, hi = s.level_set([0.0, 0.0]).window
+    with pytest.raises(gg.SwingLimitError, match="arc length"):
+        integrate_stance(s, [0.0, 0.0], 1.2 * hi)
+    with pytest.raises(gg.SwingLimitError, match="-2.5"):
+        integrate_stance(s, [0.0, 0.0], -2.5)
+
+
+def test_stance_from_outside_the_window_raises():
+    with pytest.raises(gg.SwingLimitError, match="1.7"):
+        integrate_stance(QUAD.stance(1, 3), [1.7, 0.0], 0.3)
+
+
+@pytest.mark.parametrize("bad", [[np.nan, 0.0], [0.0, np.inf], [0.1, 0.2, 0.3], [[0.1]]])
+def test_flows_reject_bad_shapes(bad):
+    s = QUAD.stance(1, 3)
+    with pytest.raises(gg.ShapeInputError):
+        s.flow(bad, 0.5)
+    with pytest.raises(gg.ShapeInputError):
+        integrate_stance(s, bad, 0.5)
+    with pytest.raises(gg.ShapeInputError):
+        s.level_set(bad)
+
+
+@pytest.mark.parametrize("t", [np.nan, np.inf])
+def test_flows_reject_non_finite_arc_length(t):
+    s = QUAD.stance(1, 3)
+    with pytest.raises(gg.ShapeInputError):
+        s.flow([0.0, 0.0], t)
+    with pytest.raises(gg.ShapeInputError):
+        integrate_stance(s, [0.0, 0.0], t)
+    with pytest.raises(gg.ShapeInputError):
+        s.level_set([0.2, 0.1])(np.array([0.0, t]))
+
+
+def test_reference_point_unreachable_level_raises():
+    with pytest.raises(gg.LevelSetError, match="30"):
+        QUAD.stance(1, 3).reference_point(F_level=30.0)
