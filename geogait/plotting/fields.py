@@ -75,7 +75,7 @@ def field_panel(ax, a, b, z, *, title="", labels=("", ""), cmap="RdBu_r", vlim=N
     peak = float(np.nanmax(np.abs(z)))
     flat = peak < zero_tol
     half = vlim if vlim is not None else (1.0 if flat else peak)
-    mesh = ax.pcolormesh(a, b, z, cmap=cmap, norm=Normalize(-half, half), shading="gouraud",
+    mesh = ax.pcolormesh(a, b, z, cmap=cmap, norm=Normalize(-half, half), shading="nearest",
                          rasterized=True)
     contour = None
     if not flat:
@@ -189,7 +189,7 @@ def course_contours(ax, courses, *, cmap="viridis", marks=None):
         closed = np.vstack([z[:, :2], z[:1, :2]])
         arts += ax.plot(closed[:, 0], closed[:, 1], "-", color=c, lw=1.8, label=f"a = {a:g}")
         # arrow showing the sense of increasing delta
-        j = len(z) // 8
+        j = len(z) // 16
         arts.append(ax.annotate("", z[j + 1, :2], z[j, :2],
                                 arrowprops=dict(arrowstyle="->", color=c, lw=1.5)))
         if marks and a in marks:
@@ -203,12 +203,11 @@ def course_contours(ax, courses, *, cmap="viridis", marks=None):
     return arts
 
 
-def straight_paths(ax, trajectories, *, offsets, labels=None, colors=None, snapshot=None):
+def straight_paths(ax, trajectories, *, offsets, labels=None, colors=None):
     """Body paths of several gaits side by side, each shifted sideways by ``offsets[k]``.
 
-    The path of the body origin is a line; stance footprints are small dots and the body
-    outline is drawn at the start of every cycle (``snapshot(ax, trajectory, i, dx)`` may
-    replace that drawing).
+    The path of the body origin is a line with a dot at the start of every cycle; stance
+    footholds are small dots, and the body outline is drawn at the start and at the end.
 
     Parameters
     ----------
@@ -229,22 +228,21 @@ def straight_paths(ax, trajectories, *, offsets, labels=None, colors=None, snaps
         c = colors[k] if colors is not None else f"C{k}"
         arts += ax.plot(tr.pose[:, 0] + dx, tr.pose[:, 1], "-", color=c, lw=2,
                         label=None if labels is None else labels[k])
+        starts = np.r_[np.flatnonzero(np.r_[True, np.diff(tr.cycle) != 0]), len(tr.pose) - 1]
+        arts += ax.plot(tr.pose[starts, 0] + dx, tr.pose[starts, 1], "o", color=c, ms=4)
         feet = tr.feet[tr.contact]
-        arts.append(ax.scatter(feet[:, 0] + dx, feet[:, 1], s=4, color=c, alpha=0.5))
-        starts = np.flatnonzero(np.r_[True, np.diff(tr.cycle) != 0])
+        arts.append(ax.scatter(feet[:, 0] + dx, feet[:, 1], s=5, color=c, alpha=0.5))
         outline = np.asarray(tr.system.body_outline, dtype=float)
         outline = np.vstack([outline, outline[:1]])
-        for i in starts:
-            if snapshot is not None:
-                arts += snapshot(ax, tr, i, dx)
-                continue
+        for i, style in ((0, ":"), (len(tr.pose) - 1, "-")):
             x, y, th = tr.pose[i]
             R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
             w = outline @ R.T + [x + dx, y]
-            arts += ax.plot(w[:, 0], w[:, 1], "-", color=c, lw=0.8, alpha=0.6)
+            arts += ax.plot(w[:, 0], w[:, 1], style, color=c, lw=1.0, alpha=0.8)
         if labels is not None:
-            arts.append(ax.annotate(labels[k], (dx, tr.pose[-1, 1]), textcoords="offset points",
-                                    xytext=(0, 8), ha="center", fontsize=9, color=c))
+            arts.append(ax.annotate(labels[k], (dx, tr.pose[-1, 1] + 1.0),
+                                    textcoords="offset points", xytext=(0, 6), ha="center",
+                                    fontsize=9, color=c))
     ax.set_aspect("equal")
     ax.set_xlabel("world $x$ [length units] (paths shifted sideways)")
     ax.set_ylabel("world $y$ [length units]")
