@@ -148,6 +148,8 @@ def anisotropy(gait: str = "trot", a: float = 1.0, n: int = 360, **kw) -> dict:
     >>> bool(r["ratio"] > 1)
     True
     """
+    if not 0 < a <= 1:
+        raise InputRangeError(f"the gain radius a = {a:g} must be in (0, 1] for an anisotropy ratio")
     delta, u = direction_gains(a, n)
     z = net_displacements(gait, u[:, 0], u[:, 1], **kw)[0]
     ymax, xmax = float(np.abs(z[:, 1]).max()), float(np.abs(z[:, 0]).max())
@@ -174,11 +176,29 @@ def load_gaits(path=None) -> dict:
             f"gait file {path} is not a {GAITS_SCHEMA} version {GAITS_VERSION} file; "
             "regenerate or restore it"
         )
-    for rec in doc.get("gaits", []):
-        missing = {"label", "gait", "u1", "u2", "cycles"} - set(rec)
-        if missing or len(rec.get("u1", ())) != 2 or len(rec.get("u2", ())) != 2:
-            raise DataFileError(f"gait record {rec!r} in {path} is malformed (needs label, gait, u1[2], u2[2], cycles)")
+    if not isinstance(doc.get("gaits"), list):
+        raise DataFileError(f"gait file {path} has no list of gaits under the key 'gaits'; restore it")
+    for rec in doc["gaits"]:
+        if not _valid_record(rec):
+            raise DataFileError(
+                f"gait record {rec!r} in {path} is malformed: it needs an integer label, a gait "
+                "name, u1 and u2 as pairs of numbers, and an integer number of cycles >= 1"
+            )
     return doc
+
+
+def _valid_record(rec) -> bool:
+    num = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
+    pair = lambda v: isinstance(v, list) and len(v) == 2 and all(num(x) for x in v)  # noqa: E731
+    return (
+        isinstance(rec, dict)
+        and isinstance(rec.get("label"), int)
+        and isinstance(rec.get("gait"), str)
+        and pair(rec.get("u1"))
+        and pair(rec.get("u2"))
+        and isinstance(rec.get("cycles"), int)
+        and rec["cycles"] >= 1
+    )
 
 
 def gait_from_record(rec: dict, **kw) -> TwoBeatGait:

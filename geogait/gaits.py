@@ -34,7 +34,7 @@ import numpy as np
 
 from . import se2
 from ._arrays import finite
-from .errors import InputRangeError, UnknownLegError
+from .errors import InputRangeError, ShapeInputError, UnknownLegError
 from .flows import flow, integrate_stance
 from .systems import GAIT_PAIRS, rigid_quadruped
 
@@ -363,6 +363,10 @@ def subgait_trajectory(subgait, cycles=1, n_per_cycle=200, g0=None) -> Trajector
 
 
 def _sample(parts, system, cycles, n_per_cycle, g0, segment=0) -> Trajectory:
+    if not all(isinstance(v, (int, np.integer)) for v in (cycles, n_per_cycle)):
+        raise InputRangeError(
+            f"cycles and n_per_cycle must be integers; got {cycles!r}, {n_per_cycle!r}"
+        )
     cycles, n = int(cycles), int(n_per_cycle)
     if cycles < 1 or n < 2:
         raise InputRangeError(f"need cycles >= 1 and n_per_cycle >= 2; got {cycles}, {n}")
@@ -478,7 +482,13 @@ def net_displacements(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=No
     system = _gait_system(system)
     ins = [check_inputs(n, v, allow=allow_out_of_range)
            for n, v in (("u1", u1a), ("u1", u1b), ("u2", u2a), ("u2", u2b))]
-    u1a, u1b, u2a, u2b = np.broadcast_arrays(*ins)
+    try:
+        u1a, u1b, u2a, u2b = np.broadcast_arrays(*ins)
+    except ValueError as e:
+        raise ShapeInputError(
+            f"the input arrays do not broadcast to one shape ({[np.shape(v) for v in ins]}); "
+            "pass arrays of one shape or scalars"
+        ) from e
     stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
     if alpha_star is None:
         alpha_star = default_reference(name, stances)
