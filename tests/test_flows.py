@@ -151,6 +151,8 @@ def test_closed_loop_on_a_level_set_gives_zero_net_motion(name, a0, check):
     assert np.max(np.abs(z)) < 1e-9
     np.testing.assert_allclose(curve(curve.period), a0, atol=1e-10)
     np.testing.assert_allclose(curve(-curve.period), a0, atol=1e-10)
+    # curve(period) is alpha0 by construction; flow() knows nothing of the period
+    np.testing.assert_allclose(s.flow(a0, curve.period), a0, atol=1e-10)
 
 
 def test_level_curve_period_is_its_polyline_length():
