@@ -143,3 +143,99 @@ def test_figure_png_written(notebook_run, name):
 #     n = chapter(notebook_numbers, "02_f_contours")
 #     assert n["max_abs_curl"] == pytest.approx(1.23, rel=0.05)
 # --------------------------------------------------------------------------------------
+
+
+# --- chapters 01-03 ---
+# Sec. II of the paper, the four-bar (book/01_four_bar_connection, 02_f_contours, 03_panels).
+
+
+def _ch(notebook_numbers, name: str) -> dict:
+    """The ``numbers`` mapping of a chapter's numbers JSON (booktools.write_numbers layout)."""
+    doc = chapter(notebook_numbers, name)
+    return doc.get("numbers", doc)
+
+
+def test_01_jacobian_matches_paper_eq1(notebook_numbers):
+    n = _ch(notebook_numbers, "01_four_bar_connection")
+    assert n["n_random"] > 0
+    assert n["jacobian_max_err"] < 1e-12
+
+
+def test_01_connection_solves_pfaffian_only_along_level_sets(notebook_numbers):
+    n = _ch(notebook_numbers, "01_four_bar_connection")
+    assert n["omega_g_rank"] == 3 and n["omega_rank"] == 4  # one admissible direction per shape
+    assert n["connection_pinv_diff"] < 1e-12
+    assert n["pfaffian_residual_tangent_max"] < 1e-10  # xi = -A DeltaAlpha_F keeps the feet pinned
+    assert n["pfaffian_residual_normal_min"] > 1e-3  # motion across the level sets slips
+
+
+def test_02_single_singular_shape_in_window_is_the_maximum(notebook_numbers):
+    n = _ch(notebook_numbers, "02_f_contours")
+    assert n["n_singular_in_window"] == 1
+    (c,) = n["singular_in_window"]
+    assert c["kind"] == "maximum"
+    assert c["F"] == pytest.approx(16.0, abs=1e-9)  # feet 2 + 1 + 1 apart: F = 4^2
+    assert max(abs(v) for v in c["alpha"]) < 1e-9
+    assert n["F_grid_max"] <= c["F"] + 1e-9
+    assert n["F_relative_frames"] == pytest.approx(n["F_library"], abs=1e-12)
+
+
+def test_02_example_gait_closed_form_matches_ode_and_loops_close(notebook_numbers):
+    n = _ch(notebook_numbers, "02_f_contours")
+    assert n["closed_form_vs_ode"] < 1e-9
+    assert n["loop_holonomy_residual"] < 1e-9  # a closed loop on a level set: no net motion
+    assert n["loop_shape_residual"] < 1e-9
+    assert n["level_set_period"] > n["t0"] + n["tpi"]  # the stance is a proper sub-arc
+    assert n["foot_slip_max"] < 1e-9 and n["F_drift_max"] < 1e-9
+    assert n["end_vs_group_power"] < 1e-9
+
+
+def test_02_example_gait_is_centred_on_the_diagonal_and_translates(notebook_numbers):
+    n = _ch(notebook_numbers, "02_f_contours")
+    a0, api, ast = n["alpha_0"], n["alpha_pi"], n["alpha_star"]
+    assert ast[0] == pytest.approx(ast[1], abs=1e-12)
+    assert abs(n["theta_panel_at_alpha_star"]) < 1e-12
+    assert api == pytest.approx(a0[::-1], abs=1e-9)  # mirror images across alpha_1 = alpha_2
+    z = n["z_closed_form"]
+    assert abs(z[2]) < 1e-10 and (z[0] ** 2 + z[1] ** 2) ** 0.5 > 0.1
+
+
+def test_03_panel_symmetries_follow_the_mechanism_mirrors(notebook_numbers):
+    """Half-turn (swap) gives dz -> (x, y, -theta); mirror in the body y axis gives (x, -y, theta)."""
+    n = _ch(notebook_numbers, "03_panels")
+    tol = n["symmetry_tol"]
+    expected = {"x_diag": "symmetric", "y_diag": "symmetric", "theta_diag": "skew-symmetric",
+                "x_anti": "symmetric", "y_anti": "skew-symmetric", "theta_anti": "symmetric"}
+    for key, parity in expected.items():
+        m = n["symmetry"][key]
+        held, broken = (("even_violation", "odd_violation") if parity == "symmetric"
+                        else ("odd_violation", "even_violation"))
+        assert m[held] < tol, key
+        assert m[broken] > 1e-2, key  # the panel is not identically zero
+        assert m["parity"] == parity, key
+        if m["claim"] is not None:
+            as_written = m["finding"] == "holds as written"
+            assert as_written == (m["claim"] == parity), key
+
+
+def test_03_centred_stance_half_rotations_cancel(notebook_numbers):
+    n = _ch(notebook_numbers, "03_panels")
+    a, b = n["theta_half_first"], n["theta_half_second"]
+    assert abs(a) > 1e-3 and a * b < 0
+    assert abs(n["theta_half_sum"]) < 1e-10
+    assert abs(n["theta_whole"]) < 1e-10
+    assert n["halves_composed_vs_whole"] < 1e-10
+
+
+def test_03_off_centre_window_rotates(notebook_numbers):
+    n = _ch(notebook_numbers, "03_panels")
+    assert n["offcentre_t0"] != n["offcentre_tpi"]
+    assert abs(n["offcentre_theta"]) > 1e-3
+    assert n["offcentre_additivity"] < 1e-10  # SO(2) part of SE(2) composes additively
+    assert n["sweep_odd_violation"] < 1e-9
+    for d, th in zip(n["sweep_offsets"], n["sweep_theta"]):
+        assert (abs(th) > 1e-3) == (abs(d) > 1e-9)
+    assert n["theta_quadrature_vs_closed_form"] < 1e-3
+
+
+# --- end chapters 01-03 ---
