@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 
 from . import se2
 from ._arrays import as_last, finite
-from .errors import SingularShapeError, SwingLimitError
+from .errors import LevelSetError, SingularShapeError, SwingLimitError
 
 __all__ = ["flow", "LevelCurve", "integrate_stance", "reference_point", "project_to_level"]
 
@@ -332,7 +332,9 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
 
     Walks the level curve ``F = F_level`` (through ``near`` when ``F_level`` is
     None), brackets every zero of the theta-panel, and returns the root inside the
-    swing window that is closest to ``near``.  For the trot pairs of the rigid
+    swing window that is closest to ``near``.  Raises
+    :class:`~geogait.errors.LevelSetError` when no zero lies inside the window, and
+    :class:`~geogait.errors.SingularShapeError` when ``near`` is a singular shape.  For the trot pairs of the rigid
     quadruped it returns the origin of ``B_ij`` (CONVENTIONS section 7).
 
     Parameters
@@ -351,13 +353,17 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
     True
     """
     near = as_last(near, 2, "near")
+    if np.linalg.norm(stance.grad_F(near)) < 1e-6:
+        raise SingularShapeError(
+            f"near = {np.array2string(near, precision=6)} is (next to) a singular shape of "
+            f"{stance.name}, so it fixes no level set; pass another `near` (or an alpha_star), "
+            "e.g. one off the critical points listed by critical_points()."
+        )
     start = near.copy()
     if F_level is not None:
         F_level = float(finite(F_level, "F_level"))
         start = project_to_level(stance, start, F_level, steps=30)
         if abs(stance.F(start) - F_level) > 1e-9 * max(1.0, F_level):
-            from .errors import LevelSetError
-
             raise LevelSetError(
                 f"{stance.name}: no shape near {near} reaches the level F = {F_level:g}; "
                 "choose a level between the extremes of F (see critical_points())."
@@ -373,13 +379,17 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
         r = brentq(f, s[k], s[k + 1], xtol=1e-15) if th[k] != 0 else s[k]
         roots.append(curve(np.array([r]))[0])
     if not roots:
-        from .errors import LevelSetError
-
         raise LevelSetError(
             f"{stance.name}: the theta-panel has no zero on the level F = {curve.F0:g}; "
             "choose another level."
         )
     roots = np.array(roots)
     inside = stance.in_window(roots)
-    pool = roots[inside] if np.any(inside) else roots
+    if not np.any(inside):
+        raise LevelSetError(
+            f"{stance.name}: on the level F = {curve.F0:g} the theta-panel vanishes only outside "
+            "the swing window; choose another level (F_level or near), or give alpha_star "
+            "directly."
+        )
+    pool = roots[inside]
     return pool[np.argmin(np.linalg.norm(se2.wrap(pool - near), axis=-1))]

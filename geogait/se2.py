@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._arrays import as_last
+from .errors import ShapeInputError
 
 __all__ = [
     "wrap",
@@ -136,7 +137,7 @@ def _series(theta):
     ts = np.where(small, 1.0, t)
     t2 = t * t
     s = np.where(small, 1 - t2 / 6 + t2 * t2 / 120, np.sin(ts) / ts)
-    c = np.where(small, t / 2 - t * t2 / 24 + t * t2 * t2 / 720, (1 - np.cos(ts)) / ts)
+    c = np.where(small, t / 2 - t * t2 / 24 + t * t2 * t2 / 720, 2 * np.sin(ts / 2) ** 2 / ts)
     return s, c
 
 
@@ -248,7 +249,7 @@ def integrate(xi, dt, g0=None) -> np.ndarray:
     """
     xi = as_last(xi, 3, "xi")
     if xi.ndim != 2:
-        raise ValueError(f"xi must be shaped (N, 3); got {xi.shape}")
+        raise ShapeInputError(f"xi must be shaped (N, 3), one twist per step; got {xi.shape}")
     dt = np.broadcast_to(np.asarray(dt, dtype=float), xi.shape[:1])
     steps = exp(xi * dt[:, None])
     g = np.zeros((xi.shape[0] + 1, 3))

@@ -287,12 +287,13 @@ class StancePair:
 
         Notes
         -----
-        Symmetries, as they hold for the fiducial systems in ``[-pi/2, pi/2]^2``
-        (checked in ``tests/test_stance.py``).  Four-bar: under the swap
-        ``alpha_1 <-> alpha_2`` the x-panel is even and the theta-panel odd, as the
-        paper says; the y-panel is *odd* (the paper calls it symmetric, which holds
-        for its magnitude).  Under ``(alpha_1, alpha_2) -> (-alpha_2, -alpha_1)`` the
-        x-panel is odd, the y-panel even and the theta-panel odd.
+        Symmetries, as measured for the four-bar in ``[-pi/2, pi/2]^2`` (pinned in
+        ``tests/test_stance.py``).  Under the swap ``alpha_1 <-> alpha_2`` the x- and
+        y-panels are even and the theta-panel odd, as the paper's Sec. II-C says.  Under
+        ``(alpha_1, alpha_2) -> (-alpha_2, -alpha_1)`` (reflection about ``alpha_1 = -alpha_2``)
+        the x-panel is even, as claimed, but the y-panel is *odd*, not even (only its
+        magnitude is symmetric), and the theta-panel is even.  For the quadruped,
+        ``panel_24(-alpha) = diag(-1, 1, -1) panel_13(alpha)``.
 
         >>> import geogait as gg
         >>> s = gg.four_bar().stance(1, 2)
@@ -341,7 +342,9 @@ class StancePair:
                 break
         a = se2.wrap(a)
         keep = np.linalg.norm(self.grad_F(a), axis=-1) < 1e-9
-        pts = []
+        # shapes where the feet coincide (F = 0) are minima of F that may be degenerate
+        # (F grows like delta^4), where Newton converges slowly: put them in exactly first.
+        pts = list(self._coincident_feet())
         for p in a[keep]:
             if not any(np.linalg.norm(se2.wrap(p - q)) < 1e-6 for q in pts):
                 pts.append(p)
@@ -361,6 +364,27 @@ class StancePair:
                 kind = "minimum" if np.all(dF > 0) else "maximum" if np.all(dF < 0) else "saddle"
             out.append(CriticalPoint(p, float(self.F(p)), kind, bool(self.in_window(p))))
         return sorted(out, key=lambda c: (c.F, tuple(c.alpha)))
+
+    def _coincident_feet(self):
+        """Shapes with ``p_i = p_j`` exactly: the intersections of the two feet's circles."""
+        (li, lj) = self.legs
+        ci, cj = np.array(li.hip[:2]), np.array(lj.hip[:2])
+        Ri, Rj = li.length, lj.length
+        dvec = cj - ci
+        d = float(np.hypot(*dvec))
+        if d == 0 or d > Ri + Rj + 1e-12 or d < abs(Ri - Rj) - 1e-12:
+            return []
+        a = (Ri**2 - Rj**2 + d**2) / (2 * d)
+        h = math.sqrt(max(Ri**2 - a**2, 0.0))
+        base = ci + a * dvec / d
+        perp = np.array([-dvec[1], dvec[0]]) / d
+        out = []
+        for sgn in ((1.0,) if h == 0 else (1.0, -1.0)):
+            q = base + sgn * h * perp
+            ai = math.atan2(q[1] - ci[1], q[0] - ci[0]) - li.hip[2]
+            aj = math.atan2(q[1] - cj[1], q[0] - cj[0]) - lj.hip[2]
+            out.append(se2.wrap(np.array([ai, aj])))
+        return out
 
     # ------------------------------------------------------------------ holonomy
     def check_same_level(self, alpha_a, alpha_b) -> None:

@@ -211,10 +211,6 @@ def test_reference_point_on_another_level(pair, F_level, near):
     assert s.in_window(a)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: on S23's level F = 6 the theta-panel is negative all along the in-window arc "
-    "(between -0.316 and -0.130), and reference_point() silently returns the out-of-window "
-    "root (0.2527, 3.3943) instead of raising, contrary to its docstring"))
 def test_reference_point_is_in_window_or_raises():
     s = QUAD.stance(2, 3)
     try:

@@ -219,11 +219,6 @@ def test_compose_rejects_wrong_last_axis_with_shape_in_message():
         se2.compose([0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="library bug: se2.integrate raises a plain ValueError, not ShapeInputError, "
-    "for xi of the wrong rank",
-)
 def test_integrate_wrong_rank_raises_shape_input_error():
     with pytest.raises(gg.ShapeInputError):
         se2.integrate([1.0, 0.0, 0.0], 1.0)

@@ -219,12 +219,6 @@ def test_critical_points_survive_independent_newton_refinement():
         assert np.max(np.abs(p - c.alpha)) < 1e-10
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library limitation/bug: at the degenerate minimum where the feet coincide (F = 0) F grows "
-    "like delta^4 along (1, -1), so the Newton search in critical_points() stops 1.6e-8 from "
-    "S23's corner (pi/2, -pi/2) (doc claims ~1e-10) and leaves |grad F| = 2e-10 at S14's "
-    "(-pi/2, pi/2); both are then reported in_window=False though they lie on the window "
-    "boundary. Solving d = p_i - p_j = 0 directly would locate them exactly."))
 @pytest.mark.parametrize("pair, corner", [((2, 3), (PI / 2, -PI / 2)), ((1, 4), (-PI / 2, PI / 2))])
 def test_degenerate_minimum_at_window_corner_is_located_and_in_window(pair, corner):
     s = gg.rigid_quadruped().stance(*pair)
