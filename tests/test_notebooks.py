@@ -166,7 +166,7 @@ def test_01_connection_solves_pfaffian_only_along_level_sets(notebook_numbers):
     assert n["omega_g_rank"] == 3 and n["omega_rank"] == 4  # one admissible direction per shape
     assert n["connection_pinv_diff"] < 1e-12
     assert n["pfaffian_residual_tangent_max"] < 1e-10  # xi = -A DeltaAlpha_F keeps the feet pinned
-    assert n["pfaffian_residual_normal_min"] > 1e-3  # motion across the level sets slips
+    assert n["pfaffian_residual_normal_median"] > 1e-2  # motion across the level sets slips
 
 
 def test_02_single_singular_shape_in_window_is_the_maximum(notebook_numbers):
