@@ -26,7 +26,6 @@ parse:
     - dollarmath
     - amsmath
     - colon_fence
-  myst_dmath_double_inline: true
 
 bibtex_bibfiles:
   - references.bib
@@ -72,7 +71,13 @@ sphinx:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
+    # tools/geogait_sphinx.py (tools/build_book.py puts tools/ on PYTHONPATH): removes
+    # the duplicate inline thebe <script> that throws a JavaScript error on every page
+    - geogait_sphinx
   config:
+    # allow display math $$...$$ inside a paragraph (jupyter-book's documented default;
+    # parse: cannot set it in jupyter-book 1)
+    myst_dmath_double_inline: true
     # numpydoc-style docstrings (napoleon)
     napoleon_numpy_docstring: true
     napoleon_google_docstring: false
@@ -91,3 +96,6 @@ sphinx:
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     html_show_sourcelink: false
+    html_context:
+      # without it pydata-sphinx-theme logs "Got invalid theme mode" as a console error
+      default_mode: light

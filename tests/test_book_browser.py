@@ -24,6 +24,7 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -34,7 +35,7 @@ from urllib.parse import urlsplit
 import pytest
 import run_notebooks  # tools/, put on sys.path by conftest.py
 
-pytestmark = [pytest.mark.slow, pytest.mark.timeout(3600)]
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(1800)]
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = run_notebooks.default_build_dir()
@@ -45,6 +46,8 @@ CHROMIUM_FLAGS = [
     "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic",
 ]
 SKIP_DIRS = {"_static", "_sources", "_images", "_sphinx_design_static"}
+META_REFRESH = re.compile(
+    r"""<meta\s+http-equiv=["']refresh["']\s+content=["']\d+;\s*url=([^"']+)["']""", re.I)
 
 WAIT_FOR_MATHJAX = """
 async () => {
@@ -54,8 +57,8 @@ async () => {
     if (Date.now() - start > 20000) return 'MathJax did not load';
     await new Promise(r => setTimeout(r, 100));
   }
-  await MathJax.startup.promise;
-  return 'ok';
+  const timeout = new Promise(r => setTimeout(() => r('MathJax did not finish in 30 s'), 30000));
+  return await Promise.race([MathJax.startup.promise.then(() => 'ok'), timeout]);
 }
 """
 
@@ -148,8 +151,18 @@ def html_pages(html_dir: Path) -> list[str]:
     return pages
 
 
-def check_page(context, base: str, rel: str) -> list[str]:
-    """Open one page; return its problems (empty if it is fine) and save a screenshot."""
+def redirect_target(html_dir: Path, rel: str) -> str | None:
+    """The target of a ``<meta http-equiv="refresh">`` redirect page, else ``None``."""
+    match = META_REFRESH.search((html_dir / rel).read_text(encoding="utf-8", errors="replace"))
+    return match.group(1) if match else None
+
+
+def check_page(context, base: str, rel: str, redirect: str | None = None) -> list[str]:
+    """Open one page; return its problems (empty if it is fine) and save a screenshot.
+
+    For a redirect page (``redirect`` is its target) the checks run on the page the
+    browser lands on.
+    """
     problems: list[str] = []
     page = context.new_page()
     page.on("console", lambda msg: problems.append(f"console error: {msg.text}")
@@ -169,7 +182,14 @@ def check_page(context, base: str, rel: str) -> list[str]:
 
     page.route("**/*", route)
     try:
-        page.goto(f"{base}/{rel}", wait_until="load", timeout=60_000)
+        if redirect:
+            page.goto(f"{base}/{rel}", wait_until="commit")
+            target = urlsplit(f"{base}/{Path(rel).parent.as_posix()}/{redirect}").path
+            target = os.path.normpath(target)
+            page.wait_for_url(lambda url: os.path.normpath(urlsplit(url).path) == target,
+                              wait_until="load")
+        else:
+            page.goto(f"{base}/{rel}", wait_until="load")
         mathjax = page.evaluate(WAIT_FOR_MATHJAX)
         if mathjax not in ("ok", "no math"):
             problems.append(mathjax)
@@ -210,8 +230,14 @@ def test_every_page_renders_offline(html_dir, server):
         try:
             context = browser.new_context(viewport={"width": 1280, "height": 900},
                                           service_workers="block")
+            context.set_default_timeout(60_000)
             for rel in pages:
-                failures += [f"{rel}: {problem}" for problem in check_page(context, server, rel)]
+                redirect = redirect_target(html_dir, rel)
+                if redirect and not (html_dir / rel).parent.joinpath(redirect).exists():
+                    failures.append(f"{rel}: redirects to missing page {redirect}")
+                    continue
+                problems = check_page(context, server, rel, redirect)
+                failures += [f"{rel}: {problem}" for problem in problems]
             context.close()
         finally:
             browser.close()

@@ -24,6 +24,7 @@ Steps:
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -106,7 +107,10 @@ def build(book_build: Path) -> int:
            "sys.argv[0] = 'jupyter-book'; sys.exit(main())",
            "build", str(book_build), "-W", "-n", "--keep-going", "--all"]
     print(f"$ jupyter-book build {book_build} -W -n --keep-going --all", flush=True)
-    return subprocess.call(cmd)
+    env = dict(os.environ)
+    tools = str(Path(__file__).resolve().parent)  # for the geogait_sphinx extension
+    env["PYTHONPATH"] = os.pathsep.join(p for p in [tools, env.get("PYTHONPATH", "")] if p)
+    return subprocess.call(cmd, env=env, stdin=subprocess.DEVNULL)
 
 
 def main(argv: list[str] | None = None) -> int:
