@@ -249,8 +249,13 @@ def straight_paths(ax, trajectories, *, offsets, labels=None, colors=None):
     return arts
 
 
-def body_path(ax, trajectory, *, labels=None, cmap="tab20", arrow_every=None, arrow_len=0.6,
-              lw=2.0):
+#: twelve well-separated colours, one per gait of the steering composite
+SEGMENT_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
+                  "tab:pink", "tab:gray", "tab:olive", "tab:cyan", "navy", "maroon")
+
+
+def body_path(ax, trajectory, *, labels=None, colors=SEGMENT_COLORS, arrow_every=None,
+              arrow_len=0.6, lw=2.0, label_offset=(6, -10)):
     """Body path of a composite run coloured by segment, with heading arrows and segment labels.
 
     The heading is the body's forward axis, body ``+y``, i.e. world ``(-sin theta, cos theta)``.
@@ -262,11 +267,14 @@ def body_path(ax, trajectory, *, labels=None, cmap="tab20", arrow_every=None, ar
         ``pose`` shape (n, 3) and ``segment`` shape (n,) are used; ``cycle`` places arrows.
     labels : sequence of str, optional
         One label per segment, written at the segment's start.
-    cmap : str
+    colors : sequence of colours
+        Segment ``k`` is drawn in ``colors[k % len(colors)]``.
     arrow_every : int, optional
         Put a heading arrow every this many samples; by default at each cycle start.
     arrow_len : float
     lw : float
+    label_offset : pair of float
+        Offset of the labels from the segment starts, in points.
 
     Returns
     -------
@@ -283,12 +291,14 @@ def body_path(ax, trajectory, *, labels=None, cmap="tab20", arrow_every=None, ar
     """
     pose = np.asarray(trajectory.pose, dtype=float)
     seg = np.asarray(trajectory.segment)
-    cm = mpl.colormaps[cmap]
     nseg = int(seg.max()) + 1
     pts = pose[:, :2]
     segs = np.stack([pts[:-1], pts[1:]], 1)
-    colors = [cm(int(s) % cm.N) for s in seg[:-1]]
-    lines = LineCollection(segs, colors=colors, linewidths=lw)
+
+    def col(k):
+        return colors[int(k) % len(colors)]
+
+    lines = LineCollection(segs, colors=[col(k) for k in seg[:-1]], linewidths=lw)
     ax.add_collection(lines)
     if arrow_every is None:
         idx = np.flatnonzero(np.r_[True, np.diff(trajectory.cycle) != 0])
@@ -303,10 +313,10 @@ def body_path(ax, trajectory, *, labels=None, cmap="tab20", arrow_every=None, ar
         for s in range(nseg):
             i = int(np.flatnonzero(seg == s)[0])
             texts.append(ax.annotate(str(labels[s]), pts[i], textcoords="offset points",
-                                     xytext=(6, -10), fontsize=9, weight="bold",
-                                     color=cm(s % cm.N),
-                                     bbox=dict(boxstyle="round,pad=0.15", fc="white", alpha=0.7)))
-            ax.plot(*pts[i], "o", color=cm(s % cm.N), ms=4, mec="k", mew=0.5)
+                                     xytext=label_offset, fontsize=9, weight="bold", color="k",
+                                     bbox=dict(boxstyle="round,pad=0.15", fc="white",
+                                               ec=col(s), lw=1.5, alpha=0.85), zorder=6))
+            ax.plot(*pts[i], "o", color=col(s), ms=5, mec="k", mew=0.6, zorder=5)
     ax.autoscale_view()
     ax.set_aspect("equal")
     ax.set_xlabel("world $x$ [length units]")
