@@ -239,3 +239,208 @@ def test_03_off_centre_window_rotates(notebook_numbers):
 
 
 # --- end chapters 01-03 ---
+
+
+# --- chapters 04-05 ---
+# Sec. III of the paper, the rigid quadruped's trot and its control knobs
+# (book/04_trot, 05_control_knobs).
+
+
+def _nums(notebook_numbers, name: str) -> dict:
+    doc = chapter(notebook_numbers, name)
+    return doc.get("numbers", doc)
+
+
+def test_04_forward_trot_is_a_pure_forward_translation(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    x, y, th = n["z"]
+    assert abs(x) < 1e-10 and abs(th) < 1e-10
+    assert y > 0
+
+
+def test_04_subgaits_push_forward_equally_and_sideways_oppositely(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    (xa, ya, tha), (xb, yb, thb) = n["z13"], n["z24"]
+    assert abs(ya - yb) < 1e-10 and ya > 0
+    assert abs(xa + xb) < 1e-10 and abs(xa) > 1e-3  # a real sideways push, cancelled by the other
+    assert abs(tha) < 1e-10 and abs(thb) < 1e-10
+    assert n["sum_minus_product"] < 1e-12  # no rotation in z13: the group product is the sum
+
+
+def test_04_closed_form_matches_ode(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    assert n["ode_minus_closed_form_subgaits"] < 1e-9
+    assert n["ode_minus_closed_form_net"] < 1e-9
+
+
+def test_04_five_cycle_pose_is_the_group_power(notebook_numbers):
+    import numpy as np
+
+    from geogait import se2
+
+    n = _nums(notebook_numbers, "04_trot")
+    want = se2.power(np.array(n["z"]), n["cycles"])
+    got = np.array(n["final_pose"])
+    assert np.max(np.abs(got[:2] - want[:2])) < 1e-9
+    assert abs(se2.wrap(got[2] - want[2])) < 1e-9
+    assert n["final_minus_power"] < 1e-9
+
+
+def test_04_literal_negative_path_lengths_give_the_backward_trot(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    assert abs(n["z_backward_literal_t0"][1] + n["z"][1]) < 1e-9
+
+
+def test_04_two_beat_panel_integral_rotation_exact_translation_first_order(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    px, py, pth = n["panel_integral"]
+    assert abs(pth) < 1e-10 and abs(px) < 1e-10  # rotations commute; x cancels by symmetry
+    assert n["theta_excursion"] > 1e-2  # the body yaws within a stance ...
+    assert abs(py - n["z"][1]) > 1e-3  # ... so body-frame velocities do not simply add up
+    assert n["rotated_panel_error"] < 1e-8  # rotated into a fixed frame they do
+    assert n["quad_convergence"] < 1e-9
+    assert n["two_beat_x_max"] < 1e-10
+    assert n["swing_pairing_error"] < 1e-9  # dz24(-tau) is where legs 2, 4 are at phase tau
+
+
+def test_04_figures_saved(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    assert {"fig3a_generic_quadruped", "fig3b_fiducial_quadruped", "fig4a_F_contours",
+            "fig4b_trot_trajectory", "fig4cd_subpanels", "fig4e_two_beat_panel_shape",
+            "fig4f_two_beat_panel_phase"} <= set(n["figures"])
+
+
+def test_05_scaling_forward_step_grows_with_u1_and_never_rotates(notebook_numbers):
+    n = _nums(notebook_numbers, "05_control_knobs")
+    ys = n["y_by_increasing_u1"]
+    assert len(ys) >= 4 and all(b > a for a, b in zip(ys, ys[1:]))
+    for v in n["scaling"]:
+        assert abs(v["z"][2]) < 1e-10
+        assert v["r"] == "inf"
+
+
+def test_05_sliding_rotation_sign_follows_u2(notebook_numbers):
+    n = _nums(notebook_numbers, "05_control_knobs")
+    for v in n["sliding"]:
+        th, r = v["z"][2], v["r"]
+        assert abs(th) > 1e-3 and (th > 0) == (v["u2"] > 0)
+        assert isinstance(r, float) and (r > 0) == (v["u2"] > 0)
+    assert n["theta_u2_plus1"] * n["theta_u2_minus1"] < 0
+    assert abs(n["theta_u2_plus1"] + n["theta_u2_minus1"]) < 1e-9  # theta-panel odd about alpha*
+
+
+def test_05_rotation_is_the_theta_panel_integral(notebook_numbers):
+    n = _nums(notebook_numbers, "05_control_knobs")
+    assert n["theta_integral_error"] < 1e-9
+    assert abs(n["theta_slope_fd"] - n["theta_slope_predicted"]) < 0.05 * abs(n["theta_slope_predicted"])
+    assert n["sum_minus_product_u2_plus1"] > 1e-3  # with rotation the paper's sum is not exact
+
+
+def test_05_u1_flip_gives_the_group_inverse(notebook_numbers):
+    n = _nums(notebook_numbers, "05_control_knobs")
+    assert n["u1_flip_inverse_residual"] < 1e-12
+
+
+def test_05_figures_saved(notebook_numbers):
+    n = _nums(notebook_numbers, "05_control_knobs")
+    assert {"fig5a_scaling", "fig5b_sliding"} <= set(n["figures"])
+
+
+# --- end chapters 04-05 ---
+
+
+# --- chapters 06-07 ---
+def _finite(v):
+    """A numbers-JSON value as float ("inf"/"-inf" strings and None become inf/nan)."""
+    return float("nan") if v is None else float(v)
+
+
+def test_06_scaling_field_never_turns_and_sum_is_exact(notebook_numbers):
+    n = chapter(notebook_numbers, "06_anisotropy")
+    assert n["scaling_theta_max"] < 1e-10
+    assert n["scaling_subgait_theta_max"] < 1e-10
+    # pure translations commute: the paper's sum equals the group product
+    assert n["scaling_sum_vs_product_max"] < 1e-10
+
+
+def test_06_scaling_zero_contours_lie_on_the_diagonals(notebook_numbers):
+    n = chapter(notebook_numbers, "06_anisotropy")
+    assert n["scaling_x_on_diag"] < 1e-10  # equal scalings: no sideways motion
+    assert n["scaling_y_on_anti"] < 1e-10  # opposite scalings: no fore-aft motion
+    assert n["scaling_x_max"] > 0.1 and n["scaling_y_max"] > 0.1  # the fields are not trivial
+
+
+def test_06_speed_gaits_ordered_slowest_to_fastest(notebook_numbers):
+    n = chapter(notebook_numbers, "06_anisotropy")
+    gains = [u[0] for u in n["speed_u1"]]
+    assert all(u[0] == u[1] for u in n["speed_u1"])  # on the speed axis
+    assert gains == sorted(gains)
+    y, v = n["speed_y_per_cycle"], n["speed_avg_per_cycle"]
+    assert all(a > 0 for a in y)
+    assert all(a < b for a, b in zip(v, v[1:]))
+    assert n["speed_order_slow_to_fast"] == n["speed_labels"]
+    # straight course: the average over the cycles is the per-cycle displacement
+    assert v == pytest.approx(y, rel=1e-9)
+
+
+def test_06_translational_anisotropy(notebook_numbers):
+    n = chapter(notebook_numbers, "06_anisotropy")
+    assert n["anisotropy_a"] == [0.1, 0.4, 0.7]
+    for x, y, r in zip(n["anisotropy_max_abs_x"], n["anisotropy_max_abs_y"], n["anisotropy_ratio"]):
+        assert r > 1 and r == pytest.approx(y / x)
+    assert n["anisotropy_square_ratio"] > 1
+    assert n["course_theta_max"] < 1e-10  # circles of scaling gains never turn the body
+    # fore-aft motion is first order in the gain, sideways motion higher order
+    assert n["anisotropy_slope_y"] == pytest.approx(1.0, abs=0.1)
+    assert n["anisotropy_slope_x"] > 2.5
+
+
+def test_07_forward_trot_turns_only_across_the_diagonal(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert n["forward_theta_max_diag"] < 1e-10
+    lo, hi = n["forward_theta_anti_ends"]  # at (-1, 1) and (1, -1)
+    assert abs(lo) > 1e-2 and abs(hi) > 1e-2 and lo * hi < 0
+    assert n["forward_theta_max_anti"] >= max(abs(lo), abs(hi)) - 1e-12
+
+
+def test_07_right_trot_diagonals_swap_roles(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert n["right_theta_max_anti"] < 1e-10
+    lo, hi = n["right_theta_diag_ends"]  # at (-1, -1) and (1, 1)
+    assert abs(lo) > 1e-2 and abs(hi) > 1e-2 and lo * hi < 0
+    assert min(n["right_x_range"]) > 0  # still displacing to the right everywhere
+
+
+def test_07_turning_radius_matches_circle_through_cycle_ends(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert len(n["turning_labels"]) == 8  # gaits 5-8 and 11-14 rotate
+    assert n["turning_radius_fit_rel_err_max"] < 1e-6
+    for z, r in zip(n["gait_z"], n["gait_turning_radius"]):
+        r = _finite(r)
+        if abs(z[2]) < 1e-12:
+            assert r == float("inf")
+        else:  # signed: positive for an anticlockwise turn
+            assert (r > 0) == (z[2] > 0)
+
+
+def test_07_sum_is_wrong_only_for_rotating_gaits(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    diff = dict(zip(n["gait_labels"], n["sum_vs_product"]))
+    assert diff[4] < 1e-10 and diff[10] < 1e-10
+    for label in n["turning_labels"]:
+        assert diff[label] > 1e-3
+
+
+def test_07_fast_evaluator_matches_ode(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert len(n["fast_vs_ode"]) == 12
+    assert n["fast_vs_ode_max"] < 1e-9
+
+
+def test_07_composite_turns_cancel(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert n["composite_labels"] == list(range(4, 16))
+    assert abs(n["composite_final_pose"][2]) < 1e-9  # every turn is undone by its mirror gait
+
+
+# --- end chapters 06-07 ---
