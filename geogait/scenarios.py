@@ -59,6 +59,7 @@ __all__ = [
     "stance_paths",
     "growing",
     "gait_seconds",
+    "gait_phase",
     "net_displacement",
 ]
 
@@ -384,6 +385,15 @@ def gait_seconds(tau) -> np.ndarray:
     return np.asarray(tau, float) / (2 * np.pi)
 
 
+def gait_phase(tau) -> np.ndarray:
+    """The phase within the cycle, ``tau mod 2 pi`` in ``[0, 2 pi)``, of accumulated phases ``tau (n,)``.
+
+    >>> gait_phase([0.0, 3 * np.pi]).round(12).tolist()
+    [0.0, 3.14159265359]
+    """
+    return np.mod(np.asarray(tau, float), 2 * np.pi)
+
+
 # ---------------------------------------------------------------------- shape space
 
 
@@ -570,6 +580,11 @@ class WorldGeometry:
     foothold_step: np.ndarray
     foothold_leg: np.ndarray
     foothold: np.ndarray
+
+    def bounds(self, margin: float = 0.5) -> np.ndarray:
+        """``[[x_min, x_max], [y_min, y_max]]`` of everything drawn, widened by ``margin``, ``(2, 2)``."""
+        pts = np.concatenate([self.body.reshape(-1, 2), self.feet.reshape(-1, 2)])
+        return np.stack([pts.min(0) - margin, pts.max(0) + margin], -1)
 
 
 def world_geometry(trajectory: Trajectory) -> WorldGeometry:

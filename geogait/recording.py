@@ -1,0 +1,398 @@
+"""Rerun recordings of gait scenarios (rerun only; every number comes from the library).
+
+:func:`record` writes one :class:`~geogait.scenarios.Scenario` to an ``.rrd`` file,
+headless (no viewer, no display, nothing global touched: each call uses its own
+:class:`rerun.RecordingStream`).  A recording holds
+
+* ``world/...`` -- the robot in the plane: body outline, hips, legs and feet (stance feet
+  large and red, swing feet small and blue), the pinned footholds so far, the body's full
+  path (static, faint) and the path traced so far;
+* ``shape/Sij/...`` -- one reduced shape space per stance pair: level sets of ``F``
+  (static), the swing window, the singular shapes, the stance paths and the current shape;
+* ``plots/pose/{x,y,theta}`` and ``plots/gait/{phase,contact/k}`` -- time series, float64;
+* ``description`` -- a markdown text of the scenario and its parameters;
+* a blueprint (layout) declared in code and sent with the recording.
+
+Timelines: ``step`` (sample index), ``gait_time`` (seconds, one gait cycle = 1 s, i.e.
+``tau / 2 pi``) and ``cycle`` (cycle index).
+
+Rerun's 2D views draw y downwards; the ``world`` and ``shape/Sij`` entities carry a
+static ``Transform3D(scale=(1, -1, 1))`` so that +y (forward) points up on screen, as in
+the paper's figures.  The logged coordinates themselves are untouched.  Points and strips
+are stored as float32 by rerun; the exact float64 body pose is in ``plots/pose``.
+
+Next to ``<name>.rrd`` a sidecar ``<name>.json`` records the rerun-sdk and geogait
+versions and the scenario's parameters.  Both are written to temporary files in the same
+folder and renamed into place only when complete, so an interrupted run never leaves a
+half-written file under the final name.  :func:`check_recording` validates a file.
+
+>>> import tempfile, geogait.scenarios as scn
+>>> with tempfile.TemporaryDirectory() as d:
+...     p = record(scn.get("forward_trot", smoke=True), Path(d) / "trot.rrd")
+...     info = check_recording(p)
+>>> info["rerun_version"] == rr.__version__, p.name
+(True, 'trot.rrd')
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from . import __version__ as GEOGAIT_VERSION
+from . import scenarios as scn
+from .errors import RecordingError
+
+__all__ = ["record", "record_trajectory", "check_recording", "blueprint", "sidecar_path",
+           "SIDECAR_SCHEMA", "TIMELINES"]
+
+SIDECAR_SCHEMA, SIDECAR_VERSION = "geogait.recording", 1
+#: Timeline name -> meaning (also written to the sidecar).
+TIMELINES = {
+    "step": "sample index (sequence)",
+    "gait_time": "accumulated gait phase tau / (2 pi), in seconds: one gait cycle = 1 s",
+    "cycle": "gait cycle index (sequence)",
+}
+
+STANCE = (220, 50, 47)
+SWING = (38, 139, 210)
+BODY = (40, 40, 40)
+LEG = (90, 90, 90)
+PATH = (150, 150, 150)
+TRACE = (60, 120, 60)
+FOOTHOLD = (150, 40, 40)
+CONTOUR = (175, 175, 175)
+WINDOW = (80, 80, 80)
+STANCE_PATH = (203, 75, 22)
+SERIES = {"x": (31, 119, 180), "y": (255, 127, 14), "theta": (44, 160, 44), "phase": (100, 100, 100)}
+LEG_SERIES = [(214, 39, 40), (148, 103, 189), (140, 86, 75), (227, 119, 194)]
+FLIP_Y = rr.Transform3D(scale=[1.0, -1.0, 1.0])
+MAX_TRACE = 400  # points per step of the growing path
+
+
+def sidecar_path(path) -> Path:
+    """The sidecar JSON next to a recording: ``<name>.rrd`` -> ``<name>.json``."""
+    return Path(path).with_suffix(".json")
+
+
+# ---------------------------------------------------------------------- blueprint
+
+
+def blueprint(stance_names, world_bounds, shape_limits) -> rrb.Blueprint:
+    """The recording's layout: world | shape spaces | time series, with the description below the world.
+
+    Parameters
+    ----------
+    stance_names : list of str
+        ``["S13", "S24"]``.
+    world_bounds : array, shape (2, 2)
+        ``[[x_min, x_max], [y_min, y_max]]`` of the world view.
+    shape_limits : list of array, shape (2, 2)
+        Swing window of each stance pair.
+    """
+    def bounds(b):  # the views show y flipped (see FLIP_Y)
+        b = np.asarray(b, float)
+        return rrb.VisualBounds2D(x_range=[b[0, 0], b[0, 1]], y_range=[-b[1, 1], -b[1, 0]])
+
+    world = rrb.Spatial2DView(name="World (x right, y forward)", origin="/", contents="+ /world/**",
+                              visual_bounds=bounds(world_bounds))
+    shapes = [rrb.Spatial2DView(name=f"Shape space {s} (alpha_{s[1]} right, alpha_{s[2]} up)",
+                                origin="/", contents=f"+ /shape/{s}/**", visual_bounds=bounds(lim))
+              for s, lim in zip(stance_names, shape_limits)]
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(name="Body pose (x, y, theta)", origin="/plots/pose"),
+        rrb.TimeSeriesView(name="Gait phase and contact", origin="/plots/gait"),
+    )
+    left = rrb.Vertical(world, rrb.TextDocumentView(name="Scenario", origin="/description"),
+                        row_shares=[3, 1])
+    return rrb.Blueprint(
+        rrb.Horizontal(left, rrb.Vertical(*shapes), plots, column_shares=[3, 2, 2]),
+        rrb.TimePanel(timeline="gait_time", play_state="paused", loop_mode="all"),
+        collapse_panels=False,
+    )
+
+
+# ---------------------------------------------------------------------- logging pieces
+
+
+def _indexes(tr):
+    return [
+        rr.TimeColumn("step", sequence=np.arange(len(tr))),
+        rr.TimeColumn("gait_time", duration=scn.gait_seconds(tr.tau)),
+        rr.TimeColumn("cycle", sequence=tr.cycle),
+    ]
+
+
+def _rgb(c, n):
+    return np.tile(np.array([*c, 255], np.uint8), (n, 1))
+
+
+def log_description(rec, name, title, figure, description, params) -> None:
+    """Static markdown at ``description``."""
+    md = "\n".join([
+        f"# {title or name}", "",
+        f"*{figure} of Prasad, Hatton and Jayaram, RA-L 2024.*" if figure else "", "",
+        description, "",
+        "## Reading the views", "",
+        "- **World**: body (dark outline), legs, stance feet large red, swing feet small blue; "
+        "dark red dots are the pinned footholds so far; grey is the whole body path, green the "
+        "path so far.",
+        "- **Shape space**: grey level sets of F (the squared distance of the pinned feet); the "
+        "orange line is the stance path; the dot is the current shape (red in stance, blue in "
+        "swing); the black star marks a singular shape.",
+        "- **Timelines**: `step` (sample), `gait_time` (one gait cycle = 1 s) and `cycle`.", "",
+        "## Parameters", "", "```json", json.dumps(params, indent=1), "```", "",
+        f"geogait {GEOGAIT_VERSION}, rerun-sdk {rr.__version__}.",
+    ])
+    rec.log("description", rr.TextDocument(md, media_type=rr.MediaType.MARKDOWN), static=True)
+
+
+def log_body(rec, tr, geom, idx) -> None:
+    """Body outline, hips and body centre at every step."""
+    n = len(tr)
+    rec.log("world", FLIP_Y, static=True)
+    rec.log("world/robot/body", rr.LineStrips2D.from_fields(colors=[BODY], radii=[0.04]), static=True)
+    rec.send_columns("world/robot/body", idx, rr.LineStrips2D.columns(strips=geom.body))
+    n_legs = geom.hips.shape[1]
+    rec.log("world/robot/hips", rr.Points2D.from_fields(colors=[BODY], radii=[0.06]), static=True)
+    rec.send_columns("world/robot/hips", idx,
+                     rr.Points2D.columns(positions=geom.hips.reshape(-1, 2)).partition([n_legs] * n))
+    rec.log("world/robot/centre", rr.Points2D.from_fields(colors=[BODY], radii=[0.05]), static=True)
+    rec.send_columns("world/robot/centre", idx, rr.Points2D.columns(positions=tr.pose[:, :2]))
+
+
+def log_legs(rec, tr, geom, idx) -> None:
+    """Each leg (hip to foot) and its foot, coloured and sized by contact."""
+    for k in range(geom.feet.shape[1]):
+        base = f"world/robot/legs/{k + 1}"
+        strips = np.stack([geom.hips[:, k], geom.feet[:, k]], 1)
+        rec.log(base, rr.LineStrips2D.from_fields(colors=[LEG], radii=[0.025]), static=True)
+        rec.send_columns(base, idx, rr.LineStrips2D.columns(strips=strips))
+        c = tr.contact[:, k]
+        colors = np.where(c[:, None], _rgb(STANCE, len(c)), _rgb(SWING, len(c)))
+        rec.log(f"{base}/foot", rr.Points2D.from_fields(labels=[str(k + 1)], show_labels=[True]),
+                static=True)
+        rec.send_columns(f"{base}/foot", idx, rr.Points2D.columns(
+            positions=geom.feet[:, k], colors=colors, radii=np.where(c, 0.12, 0.07)))
+
+
+def log_footholds(rec, tr, geom, idx) -> None:
+    """The pinned foot positions so far (one dot per touch-down)."""
+    flat, lengths = scn.growing(geom.foothold, geom.foothold_step, len(tr))
+    rec.log("world/footholds", rr.Points2D.from_fields(colors=[FOOTHOLD], radii=[0.05]), static=True)
+    rec.send_columns("world/footholds", idx, rr.Points2D.columns(positions=flat).partition(lengths))
+
+
+def log_path(rec, tr, idx) -> None:
+    """The body's whole path (static) and the path so far (growing, at most MAX_TRACE points)."""
+    xy = tr.pose[:, :2]
+    rec.log("world/path/full", rr.LineStrips2D([xy], colors=[PATH], radii=[0.015]), static=True)
+    flat, lengths = scn.growing(xy, np.arange(len(xy)), len(xy), MAX_TRACE)
+    strips = np.split(flat, np.cumsum(lengths)[:-1])
+    rec.log("world/path/trace", rr.LineStrips2D.from_fields(colors=[TRACE], radii=[0.03]), static=True)
+    rec.send_columns("world/path/trace", idx, rr.LineStrips2D.columns(strips=strips))
+
+
+def log_shape_space(rec, tr, stance, idx, smoke: bool = False) -> None:
+    """One stance pair's shape space: contours, window, singular shapes, stance paths, current shape."""
+    sp = scn.shape_space(stance, n_levels=6 if smoke else 10, n_points=200 if smoke else 400)
+    base = f"shape/{sp.name}"
+    rec.log(base, FLIP_Y, static=True)
+    if sp.contours:
+        rec.log(f"{base}/contours", rr.LineStrips2D(sp.contours, colors=[CONTOUR], radii=[0.006],
+                                                    labels=[f"F = {v:.2f}" for v in sp.contour_levels],
+                                                    show_labels=[False]), static=True)
+    lim = sp.limits
+    box = [[lim[0, 0], lim[1, 0]], [lim[0, 1], lim[1, 0]], [lim[0, 1], lim[1, 1]],
+           [lim[0, 0], lim[1, 1]], [lim[0, 0], lim[1, 0]]]
+    rec.log(f"{base}/window", rr.LineStrips2D([box], colors=[WINDOW], radii=[0.008]), static=True)
+    if len(sp.singular):
+        rec.log(f"{base}/singular", rr.Points2D(sp.singular, colors=[(0, 0, 0)], radii=[0.05],
+                                                labels=["singular"] * len(sp.singular)), static=True)
+    paths = scn.stance_paths(tr, stance)
+    if paths:
+        rec.log(f"{base}/path", rr.LineStrips2D(paths, colors=[STANCE_PATH], radii=[0.015]),
+                static=True)
+    cols = [k - 1 for k in stance.pair]
+    both = tr.contact[:, cols].all(-1)
+    colors = np.where(both[:, None], _rgb(STANCE, len(tr)), _rgb(SWING, len(tr)))
+    rec.log(f"{base}/current", rr.Points2D.from_fields(radii=[0.05]), static=True)
+    rec.send_columns(f"{base}/current", idx,
+                     rr.Points2D.columns(positions=tr.alpha[:, cols], colors=colors))
+
+
+def log_plots(rec, tr, idx) -> None:
+    """Body pose, gait phase and contact states as float64 scalar series."""
+    for k, key in enumerate(("x", "y", "theta")):
+        rec.log(f"plots/pose/{key}", rr.SeriesLines(colors=[SERIES[key]], names=[key]), static=True)
+        rec.send_columns(f"plots/pose/{key}", idx, rr.Scalars.columns(scalars=tr.pose[:, k]))
+    rec.log("plots/gait/phase", rr.SeriesLines(colors=[SERIES["phase"]], names=["phase tau (rad)"]),
+            static=True)
+    rec.send_columns("plots/gait/phase", idx, rr.Scalars.columns(scalars=scn.gait_phase(tr.tau)))
+    for k in range(tr.contact.shape[1]):
+        path = f"plots/gait/contact/{k + 1}"
+        rec.log(path, rr.SeriesLines(colors=[LEG_SERIES[k % 4]], names=[f"leg {k + 1} in contact"]),
+                static=True)
+        rec.send_columns(path, idx, rr.Scalars.columns(scalars=tr.contact[:, k].astype(float)))
+
+
+# ---------------------------------------------------------------------- writing
+
+
+def _sidecar(name, title, figure, params, n, rrd_name) -> dict:
+    return {
+        "schema": SIDECAR_SCHEMA, "version": SIDECAR_VERSION, "name": name, "title": title,
+        "figure": figure, "rrd": rrd_name, "rerun_sdk": rr.__version__,
+        "geogait": GEOGAIT_VERSION, "samples": int(n), "timelines": TIMELINES, "params": params,
+    }
+
+
+def record_trajectory(trajectory, path, name: str, description: str = "", params=None, stances=(),
+                      title: str = "", figure: str = "", smoke: bool = False) -> Path:
+    """Write ``trajectory`` as a rerun recording at ``path`` (and the sidecar ``<name>.json``).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+    path : path-like
+        The ``.rrd`` to write; its folder is created.
+    name, title, figure, description : str
+    params : dict, optional
+        JSON-able parameters, copied to the description and the sidecar.
+    stances : list of StancePair
+        One shape-space view each.
+    smoke : bool
+        Coarser contours (for tests).
+
+    Returns
+    -------
+    Path
+        The written recording.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    side = sidecar_path(path)
+    tag = f".{os.getpid()}.part"
+    tmp, side_tmp = path.with_name(path.name + tag), side.with_name(side.name + tag)
+    params = dict(params or {})
+    tr = trajectory
+    try:
+        geom = scn.world_geometry(tr)
+        rec = rr.RecordingStream(f"geogait_{name}", recording_id=f"geogait_{name}")
+        bp = blueprint([s.name for s in stances], geom.bounds(), [s.limits() for s in stances])
+        rec.save(tmp, default_blueprint=bp)
+        rec.send_recording_name(title or name)
+        idx = _indexes(tr)
+        log_description(rec, name, title, figure, description, params)
+        log_body(rec, tr, geom, idx)
+        log_legs(rec, tr, geom, idx)
+        log_footholds(rec, tr, geom, idx)
+        log_path(rec, tr, idx)
+        for st in stances:
+            log_shape_space(rec, tr, st, idx, smoke)
+        log_plots(rec, tr, idx)
+        rec.flush()
+        rec.disconnect()
+        doc = _sidecar(name, title, figure, params, len(tr), path.name)
+        side_tmp.write_text(json.dumps(doc, indent=1) + "\n")
+        os.replace(tmp, path)
+        os.replace(side_tmp, side)
+    except BaseException:
+        for p in (tmp, side_tmp):
+            p.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def record(scenario, path=None, out_dir="build/recordings") -> Path:
+    """Record a :class:`~geogait.scenarios.Scenario` to ``path`` (default ``<out_dir>/<name>.rrd``)."""
+    path = Path(out_dir) / f"{scenario.name}.rrd" if path is None else Path(path)
+    return record_trajectory(scenario.trajectory, path, scenario.name, scenario.description,
+                             scenario.params, scenario.stances, scenario.title, scenario.figure,
+                             smoke=bool(scenario.params.get("smoke", False)))
+
+
+# ---------------------------------------------------------------------- checking
+
+
+def _version_tuple(v: str) -> tuple:
+    return tuple(int(p) for p in v.split("+")[0].split("-")[0].split(".")[:3])
+
+
+def check_recording(path) -> dict:
+    """Check that ``path`` is a complete recording readable by this rerun version.
+
+    Checks, in order: the file exists; it starts with rerun's ``RRF2`` header; the
+    rerun version in the header (bytes 4-6: major, minor, patch) has this
+    environment's major.minor; it ends with the ``RRF2FOOT`` footer (a truncated file
+    does not); the sidecar JSON, if present, is valid and names the same rerun
+    major.minor; and rerun's own reader decodes every chunk without error or warning.
+
+    Returns
+    -------
+    dict
+        ``path``, ``bytes``, ``rerun_version`` (from the header), ``application_id``,
+        ``chunks``, ``entities``, ``sidecar`` (the parsed sidecar or None).
+
+    Raises
+    ------
+    RecordingError
+        With a one-line message saying what is wrong and what to do.
+    """
+    p = Path(path)
+    redo = "record it again (python -m geogait record NAME)"
+    if not p.is_file():
+        raise RecordingError(f"recording {p} does not exist; {redo}")
+    size = p.stat().st_size
+    with open(p, "rb") as f:
+        head = f.read(12)
+        f.seek(max(0, size - 12))
+        tail = f.read(12)
+    if size < 24 or head[:4] != b"RRF2":
+        raise RecordingError(f"{p} is not a rerun recording (no RRF2 header); {redo}")
+    ver = tuple(head[4:7])
+    ours = _version_tuple(rr.__version__)
+    ver_s = ".".join(map(str, ver))
+    if ver[:2] != ours[:2]:
+        raise RecordingError(
+            f"{p} was written by rerun {ver_s} but this environment has rerun-sdk {rr.__version__}; "
+            f"{redo}, or open it with rerun {ver_s}"
+        )
+    if tail[:8] != b"RRF2FOOT":
+        raise RecordingError(f"{p} is truncated (no end-of-file footer; the write was interrupted); {redo}")
+    side, sidecar = sidecar_path(p), None
+    if side.is_file():
+        try:
+            sidecar = json.loads(side.read_text())
+            side_ver = _version_tuple(str(sidecar["rerun_sdk"]))
+        except (ValueError, KeyError, TypeError) as e:
+            raise RecordingError(f"sidecar {side} is malformed ({type(e).__name__}); {redo}") from e
+        if side_ver[:2] != ours[:2]:
+            raise RecordingError(
+                f"{p} was written by rerun-sdk {sidecar['rerun_sdk']} (per {side.name}) but this "
+                f"environment has {rr.__version__}; {redo}"
+            )
+    from rerun.chunk import RrdReader
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            reader = RrdReader(p)
+            recs = reader.recordings()
+            chunks = reader.stream().to_chunks()
+    except (RuntimeError, ValueError, OSError, Warning) as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise RecordingError(f"{p} is corrupt ({first}); {redo}") from e
+    if not recs:
+        raise RecordingError(f"{p} holds no recording; {redo}")
+    return {
+        "path": str(p), "bytes": size, "rerun_version": ver_s,
+        "application_id": recs[0].application_id, "chunks": len(chunks),
+        "entities": sorted({str(c.entity_path) for c in chunks}), "sidecar": sidecar,
+    }
