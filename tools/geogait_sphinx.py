@@ -4,8 +4,9 @@ Loaded through ``sphinx: extra_extensions`` in ``book/_config.yml``; tools/build
 puts ``tools/`` on ``PYTHONPATH`` so Sphinx can import it. It
 
 * drops duplicate ``<script>`` entries of a page (same file -- ``None`` and ``""`` both
-  meaning an inline script -- and same attributes, whatever the priority): jupyter-book 1 + sphinx-thebe 0.3.1 insert the inline script
-  ``const THEBE_JS_URL = ...`` twice, which throws "Identifier 'THEBE_JS_URL' has already
+  meaning an inline script -- and same attributes, whatever the priority):
+  jupyter-book 1 + sphinx-thebe 0.3.1 insert the inline script ``const THEBE_JS_URL = ...``
+  twice, which throws "Identifier 'THEBE_JS_URL' has already
   been declared" in every page (the browser test fails on JavaScript exceptions).
 """
 

@@ -321,6 +321,8 @@ def run_one(source: Path, build_dir: Path, smoke: bool, cell_timeout: float,
         "-p", "smoke", str(bool(smoke)), "-p", "out_dir", str(build_dir),
         "--cwd", str(book_build), "-k", kernel,
         "--execution-timeout", str(int(cell_timeout)),
+        # kernel start-up can take long on a loaded 2-core machine (papermill's default: 60 s)
+        "--start-timeout", "300",
         "--log-output", "--no-progress-bar",
     ]
     env = dict(os.environ, PYTHONHASHSEED="0", JUPYTER_PLATFORM_DIRS="1")
@@ -345,6 +347,11 @@ def run_one(source: Path, build_dir: Path, smoke: bool, cell_timeout: float,
     what = (f"exceeded the {notebook_timeout:.0f} s wall-time limit" if timed_out
             else f"failed (papermill exit {rc})")
     detail = describe_failure(source, executed, timed_out)
+    if detail.startswith("no failing cell") or detail.startswith("no executed notebook"):
+        lines = [ln.strip() for ln in log_path.read_text(encoding="utf-8", errors="replace")
+                 .splitlines() if ln.strip()]
+        if lines:
+            detail += f"; last log line: {_ANSI.sub('', lines[-1])[:300]}"
     rel_log = os.path.relpath(log_path)
     return Result(source.stem, False, seconds,
                   f"notebook {source.name} {what}: {detail}\n    log: {rel_log}")
@@ -409,7 +416,7 @@ def run_notebooks(book_dir: Path, build_dir: Path, *, smoke: bool = False,
         for future in concurrent.futures.as_completed(futures):
             res = future.result()
             results.append(res)
-            say(f"  {'ok  ' if res.ok else 'FAIL'}  {res.name}  {res.seconds:6.1f} s")
+            say(f"  {'ok  ' if res.ok else 'FAIL'}  {res.name:<28} {res.seconds:7.1f} s")
     results.sort(key=lambda r: r.name)
     return results
 
