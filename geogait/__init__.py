@@ -37,6 +37,18 @@ from .systems import GAIT_PAIRS, Leg, System, four_bar, rigid_quadruped, sprawle
 
 __version__ = "0.1.0"
 
+#: Submodules that pull in matplotlib or rerun, imported on first use so that
+#: ``import geogait`` stays light (``gg.plotting``, ``gg.recording``, ...).
+_LAZY = {"plotting", "recording", "scenarios", "booktools", "cli"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 __all__ = [
     "control", "errors", "flows", "gaits", "se2", "stance", "systems",
     "GeogaitError", "ShapeInputError", "UnknownLegError", "SwingLimitError",

@@ -133,9 +133,13 @@ class System:
     body_outline : array, shape (M, 2), optional
         Polygon of the body in the body frame, for drawing only.
 
-    Stance pairs are cached on the system (``system.stance(1, 3) is system.stance(1, 3)``),
-    so level curves solved once are reused.
+    Notes
+    -----
+    Stance pairs are cached on the system, so ``system.stance(1, 3)`` always returns the
+    same object and level curves solved once are reused.
 
+    Examples
+    --------
     >>> fb = four_bar()
     >>> fb.n_legs, fb.stance(1, 2).pair
     (2, (1, 2))
