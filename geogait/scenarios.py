@@ -176,7 +176,8 @@ def fourbar_gait(smoke: bool = False, cycles: int = 3, n_per_cycle: int | None =
         "feet pinned during the stance (S12) and both lifted during the swing.\n\n"
         f"The reference shape alpha* = ({a_star[0]:.3f}, {a_star[1]:.3f}) lies on the diagonal "
         "alpha_1 = alpha_2, the zero contour of the theta-panel, so the stance path is "
-        "symmetric about it and the body does not turn. The stance flows clockwise along the "
+        "symmetric about it and the body has no net turn over a cycle (it turns and turns "
+        "back during the stance). The stance flows clockwise along the "
         f"level set F = {s12.F(a_star):.4f} for arc length t0 + tpi = 1.6; the swing retraces it.\n\n"
         f"Per cycle the body moves by z = ({z[0]:.4f}, {z[1]:.4f}, {z[2]:.1e}) in its own frame "
         f"(exact, closed form), over {cycles} cycles."
@@ -241,7 +242,7 @@ def direction_control(smoke: bool = False, gains=(0.1, 0.4, 0.7), n_dirs: int = 
     ``delta = k * 360 / n_dirs`` degrees, in order, as one composite from the identity.
     Each cycle's displacement is one point of the paper's closed contour for that
     ``a``, here laid end to end, so the body draws a closed loop for each ``a``
-    without ever turning: reversing both scalings (``delta -> delta + pi``) reverses
+    with no net turn: reversing both scalings (``delta -> delta + pi``) reverses
     both stances, so ``z(delta + pi) = z(delta)^{-1} = -z(delta)`` and the loop closes.
 
     >>> sc = direction_control(smoke=True)
