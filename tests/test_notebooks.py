@@ -305,9 +305,9 @@ def test_04_two_beat_panel_integral_rotation_exact_translation_first_order(noteb
 
 def test_04_figures_saved(notebook_numbers):
     n = _nums(notebook_numbers, "04_trot")
-    assert {"fig3a_generic_quadruped", "fig3b_fiducial_quadruped", "fig4a_F_contours",
-            "fig4b_trot_trajectory", "fig4cd_subpanels", "fig4e_two_beat_panel_shape",
-            "fig4f_two_beat_panel_phase"} <= set(n["figures"])
+    assert {"04_fig3a_generic_quadruped", "04_fig3b_fiducial_quadruped", "04_fig4a_F_contours",
+            "04_fig4b_trot_trajectory", "04_fig4cd_subpanels", "04_fig4e_two_beat_panel_shape",
+            "04_fig4f_two_beat_panel_phase"} <= set(n["figures"])
 
 
 def test_05_scaling_forward_step_grows_with_u1_and_never_rotates(notebook_numbers):
@@ -343,7 +343,7 @@ def test_05_u1_flip_gives_the_group_inverse(notebook_numbers):
 
 def test_05_figures_saved(notebook_numbers):
     n = _nums(notebook_numbers, "05_control_knobs")
-    assert {"fig5a_scaling", "fig5b_sliding"} <= set(n["figures"])
+    assert {"05_fig5a_scaling", "05_fig5b_sliding"} <= set(n["figures"])
 
 
 # --- end chapters 04-05 ---
