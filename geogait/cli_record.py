@@ -33,7 +33,7 @@ from .errors import GeogaitError
 from .systems import GAIT_PAIRS
 
 __all__ = ["add_parsers", "cmd_record", "cmd_replay", "resolve_recording", "rerun_binary",
-           "start_web_viewer", "stop_process", "has_display", "DEFAULT_DIR"]
+           "start_web_viewer", "stop_process", "wait_for_exit", "has_display", "DEFAULT_DIR"]
 
 #: Where recordings go unless ``--out`` says otherwise.
 DEFAULT_DIR = Path("build/recordings")
@@ -166,7 +166,8 @@ def start_web_viewer(path, port: int = 9090, timeout: float = 20.0):
 
     The viewer runs in its own process group (stop it with :func:`stop_process`).  Its
     gRPC server gets a free port, also on 127.0.0.1; ``port = 0`` picks a free HTTP
-    port too.  ``BROWSER=true`` stops rerun from launching a browser itself.
+    port too.  ``--serve-web`` (not ``--web-viewer``) serves without launching a
+    browser; ``BROWSER=true`` is set as well, in case a rerun version does.
 
     Raises
     ------
@@ -175,7 +176,7 @@ def start_web_viewer(path, port: int = 9090, timeout: float = 20.0):
     """
     port = int(port) or _free_port()
     grpc = _free_port()
-    cmd = [rerun_binary(), "--web-viewer", "--bind", "127.0.0.1", "--web-viewer-port", str(port),
+    cmd = [rerun_binary(), "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port", str(port),
            "--port", str(grpc), str(path)]
     env = dict(os.environ, BROWSER="true")
     proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
@@ -203,11 +204,29 @@ def stop_process(proc, timeout: float = 5.0) -> None:
             except ProcessLookupError:
                 pass
             proc.wait()
-    else:  # the leader is gone; children of its group may remain
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
+    try:  # children left in the group
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    end = time.monotonic() + timeout
+    while _group_alive(proc.pid) and time.monotonic() < end:
+        time.sleep(0.05)
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def wait_for_exit(proc, poll: float = 0.5) -> None:
+    """Block until ``proc`` exits (Ctrl-C raises KeyboardInterrupt here)."""
+    while proc.poll() is None:
+        time.sleep(poll)
 
 
 def cmd_replay(args) -> int:
@@ -240,8 +259,7 @@ def cmd_replay(args) -> int:
         return EXIT_ERROR
     print(f"web viewer: {url}\n(serving on 127.0.0.1 only; press Ctrl-C to stop)", flush=True)
     try:
-        while proc.poll() is None:
-            time.sleep(0.5)
+        wait_for_exit(proc)
     except KeyboardInterrupt:
         print("stopping the viewer")
     finally:

@@ -389,10 +389,14 @@ def gait_seconds(tau) -> np.ndarray:
 def gait_phase(tau) -> np.ndarray:
     """The phase within the cycle, ``tau mod 2 pi`` in ``[0, 2 pi)``, of accumulated phases ``tau (n,)``.
 
-    >>> gait_phase([0.0, 3 * np.pi]).round(12).tolist()
-    [0.0, 3.14159265359]
+    A phase within 1e-9 of ``2 pi`` (rounding at a cycle boundary of an accumulated
+    ``tau``) is returned as 0, the start of the next cycle, where it belongs.
+
+    >>> gait_phase([0.0, 3 * np.pi, 30 * np.pi - 1e-14]).round(12).tolist()
+    [0.0, 3.14159265359, 0.0]
     """
-    return np.mod(np.asarray(tau, float), 2 * np.pi)
+    ph = np.mod(np.asarray(tau, float), 2 * np.pi)
+    return np.where(ph > 2 * np.pi - 1e-9, 0.0, ph)
 
 
 # ---------------------------------------------------------------------- shape space

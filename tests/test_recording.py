@@ -1,0 +1,422 @@
+"""Tests of the rerun recordings, the record/replay commands and the HTML animation.
+
+Everything runs headless: no display, no viewer window.  Recordings are read back with
+rerun's own reader (``rerun.chunk.RrdReader``).  The smoke scenarios keep this fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import urllib.request
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rerun as rr
+from rerun.chunk import RrdReader
+
+import geogait as gg
+from geogait import cli_record, recording
+from geogait import scenarios as scn
+from geogait.plotting import animate
+
+
+@pytest.fixture(autouse=True)
+def no_display(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """Every smoke scenario recorded once: name -> (scenario, path)."""
+    for var in ("DISPLAY", "WAYLAND_DISPLAY"):
+        os.environ.pop(var, None)
+    out = tmp_path_factory.mktemp("recordings")
+    res = {}
+    for name in scn.SCENARIOS:
+        sc = scn.get(name, smoke=True)
+        res[name] = (sc, recording.record(sc, out / f"{name}.rrd"))
+    return res
+
+
+def read(path) -> dict:
+    """Entity path -> list of record batches, from rerun's own reader."""
+    out = defaultdict(list)
+    for ch in RrdReader(path).stream().to_chunks():
+        out[str(ch.entity_path)].append(ch.to_record_batch())
+    return out
+
+
+def series(batches, entity, column="Scalars:scalars"):
+    """(step, values) of a temporal entity, sorted by step."""
+    steps, vals = [], []
+    for rb in batches[entity]:
+        if "step" not in rb.schema.names or column not in rb.schema.names:
+            continue
+        steps += rb.column("step").to_pylist()
+        vals += rb.column(column).to_pylist()
+    order = np.argsort(steps, kind="stable")
+    return np.asarray(steps)[order], [vals[k] for k in order]
+
+
+def scalars(batches, entity):
+    steps, vals = series(batches, entity)
+    return steps, np.array([v[0] for v in vals], dtype=float)
+
+
+# ---------------------------------------------------------------------- recordings
+
+
+def test_recording_is_written_headless_without_display_or_viewer(recorded, tmp_path):
+    assert "DISPLAY" not in os.environ and "WAYLAND_DISPLAY" not in os.environ
+    for sc, path in recorded.values():
+        info = recording.check_recording(path)
+        assert info["rerun_version"] == rr.__version__
+        assert path.stat().st_size > 0
+    assert not list(path.parent.glob("*.part"))
+
+
+@pytest.mark.parametrize("name", list(scn.SCENARIOS))
+def test_logged_body_poses_equal_the_computed_trajectory(recorded, name):
+    sc, path = recorded[name]
+    b = read(path)
+    n = len(sc.trajectory)
+    for k, key in enumerate(("x", "y", "theta")):
+        steps, v = scalars(b, f"/plots/pose/{key}")
+        assert steps.tolist() == list(range(n))
+        assert np.max(np.abs(v - sc.trajectory.pose[:, k])) <= 1e-12
+
+
+@pytest.mark.parametrize("name", list(scn.SCENARIOS))
+def test_logged_contact_state_matches_the_gait_phase(recorded, name):
+    sc, path = recorded[name]
+    b = read(path)
+    n = sc.params["n_per_cycle"]
+    steps, phase = scalars(b, "/plots/gait/phase")
+    # analytic phase of sample i: 2 pi (i mod n) / n
+    assert np.allclose(phase, 2 * np.pi * (steps % n) / n, atol=1e-12)
+    first_half = phase < np.pi - 1e-9  # pair 0 stands on [0, pi), pair 1 on [pi, 2 pi)
+    for k in range(sc.trajectory.contact.shape[1]):
+        _, c = scalars(b, f"/plots/gait/contact/{k + 1}")
+        legs = [set(s.pair) for s in sc.stances]
+        if k + 1 in legs[0]:
+            expected = first_half
+        elif len(legs) > 1 and k + 1 in legs[1]:
+            expected = ~first_half
+        else:
+            pytest.fail(f"leg {k + 1} is in no stance pair of {name}")
+        # tau = pi exactly ends the first stance and starts the second
+        assert np.array_equal(c.astype(bool), expected), f"leg {k + 1}"
+
+
+def test_forward_trot_final_pose_is_the_net_displacement_to_the_fifth(recorded):
+    sc, path = recorded["forward_trot"]
+    b = read(path)
+    final = [scalars(b, f"/plots/pose/{k}")[1][-1] for k in ("x", "y", "theta")]
+    expected = gg.se2.power(gg.TwoBeatGait("trot", u1=(1, 1)).net_displacement(), 5)
+    assert np.allclose(final, expected, atol=1e-12)
+
+
+def test_stance_feet_are_large_red_and_pinned_swing_feet_small_blue(recorded):
+    sc, path = recorded["forward_trot"]
+    b = read(path)
+    tr = sc.trajectory
+    for k in range(4):
+        ent = f"/plots/gait/contact/{k + 1}"
+        _, contact = scalars(b, ent)
+        _, radii = series(b, f"/world/robot/legs/{k + 1}/foot", "Points2D:radii")
+        _, colors = series(b, f"/world/robot/legs/{k + 1}/foot", "Points2D:colors")
+        _, pos = series(b, f"/world/robot/legs/{k + 1}/foot", "Points2D:positions")
+        radii = np.array([r[0] for r in radii])
+        colors = np.array([c[0] for c in colors])
+        pos = np.array([p[0] for p in pos])
+        on = contact.astype(bool)
+        assert np.all(radii[on] > radii[~on].max())
+        assert len(set(colors[on])) == 1 and len(set(colors[~on])) == 1
+        assert colors[on][0] != colors[~on][0]
+        assert np.allclose(pos, tr.feet[:, k], atol=1e-5)  # float32 storage
+        # a pinned foot does not move while it stands
+        runs = np.split(np.arange(len(on)), np.nonzero(np.diff(on.astype(int)))[0] + 1)
+        for r in runs:
+            if on[r[0]]:
+                assert np.ptp(pos[r], axis=0).max() < 1e-5
+
+
+def test_footholds_and_path_are_logged(recorded):
+    sc, path = recorded["forward_trot"]
+    b = read(path)
+    geom = scn.world_geometry(sc.trajectory)
+    steps, holds = series(b, "/world/footholds", "Points2D:positions")
+    assert np.allclose(np.array(holds[-1]), geom.foothold, atol=1e-5)
+    counts = [len(h) for h in holds]
+    assert counts == sorted(counts)  # the set only grows
+    full = [rb for rb in b["/world/path/full"] if "LineStrips2D:strips" in rb.schema.names]
+    strip = np.array(full[0].column("LineStrips2D:strips").to_pylist()[0][0])
+    assert np.allclose(strip, sc.trajectory.pose[:, :2], atol=1e-5)
+    _, trace = series(b, "/world/path/trace", "LineStrips2D:strips")
+    assert np.allclose(trace[-1][0][-1], sc.trajectory.pose[-1, :2], atol=1e-5)
+
+
+@pytest.mark.parametrize("name", ["fourbar_gait", "forward_trot"])
+def test_each_stance_pair_has_a_shape_space_view(recorded, name):
+    sc, path = recorded[name]
+    b = read(path)
+    for st in sc.stances:
+        base = f"/shape/{st.name}"
+        cont = [rb for rb in b[f"{base}/contours"] if "LineStrips2D:strips" in rb.schema.names]
+        strips = cont[0].column("LineStrips2D:strips").to_pylist()[0]
+        assert len(strips) >= 4
+        F = [st.F(np.array(s)) for s in strips]
+        assert max(float(np.ptp(f)) for f in F) < 1e-4  # each strip on one level (float32)
+        cols = [k - 1 for k in st.pair]
+        _, cur = series(b, f"{base}/current", "Points2D:positions")
+        assert np.allclose(np.array([c[0] for c in cur]), sc.trajectory.alpha[:, cols], atol=1e-6)
+        assert f"{base}/path" in b and f"{base}/window" in b
+
+
+def test_timelines_step_gait_time_and_cycle(recorded):
+    sc, path = recorded["speed_control"]
+    b = read(path)
+    rb = next(r for r in b["/plots/pose/x"] if "gait_time" in r.schema.names)
+    assert str(rb.schema.field("gait_time").type).startswith("duration")
+    steps = np.array(rb.column("step").to_pylist())
+    ns = np.array(rb.column("gait_time").cast("int64").to_pylist())
+    cyc = np.array(rb.column("cycle").to_pylist())
+    n = sc.params["n_per_cycle"]
+    assert np.allclose(ns * 1e-9, steps / n, atol=1e-9)  # one gait cycle = one second
+    assert np.array_equal(cyc, np.minimum(steps // n, 14))
+
+
+def test_blueprint_description_and_sidecar(recorded):
+    sc, path = recorded["direction_control"]
+    assert RrdReader(path).blueprints()
+    b = read(path)
+    text = b["/description"][0].column("TextDocument:text").to_pylist()[0][0]
+    assert sc.title in text and "Fig. 6c" in text and '"gains"' in text
+    side = json.loads(recording.sidecar_path(path).read_text())
+    assert side["rerun_sdk"] == rr.__version__ and side["geogait"] == gg.__version__
+    assert side["params"] == sc.params and side["name"] == sc.name
+
+
+# ---------------------------------------------------------------------- bad inputs
+
+
+def test_missing_recording_is_reported(tmp_path):
+    with pytest.raises(gg.RecordingError, match="does not exist"):
+        recording.check_recording(tmp_path / "nope.rrd")
+
+
+@pytest.mark.parametrize("cut", [10, 200, "half", -10])
+def test_truncated_recording_is_reported(recorded, tmp_path, cut):
+    data = recorded["forward_trot"][1].read_bytes()
+    n = len(data) // 2 if cut == "half" else (cut if cut > 0 else len(data) + cut)
+    p = tmp_path / "cut.rrd"
+    p.write_bytes(data[:n])
+    with pytest.raises(gg.RecordingError) as e:
+        recording.check_recording(p)
+    assert "\n" not in str(e.value)
+    assert "truncated" in str(e.value) or "not a rerun recording" in str(e.value)
+
+
+def test_recording_of_another_rerun_version_is_reported(recorded, tmp_path):
+    data = bytearray(recorded["forward_trot"][1].read_bytes())
+    assert data[:4] == b"RRF2" and tuple(data[4:7]) == tuple(map(int, rr.__version__.split(".")[:3]))
+    data[5] -= 1  # minor version byte
+    p = tmp_path / "old.rrd"
+    p.write_bytes(bytes(data))
+    with pytest.raises(gg.RecordingError, match=r"written by rerun 0\.40\.0"):
+        recording.check_recording(p)
+
+
+def test_sidecar_of_another_rerun_version_is_reported(recorded, tmp_path):
+    src = recorded["forward_trot"][1]
+    p = tmp_path / "trot.rrd"
+    p.write_bytes(src.read_bytes())
+    doc = json.loads(recording.sidecar_path(src).read_text())
+    doc["rerun_sdk"] = "0.39.1"
+    recording.sidecar_path(p).write_text(json.dumps(doc))
+    with pytest.raises(gg.RecordingError, match="0.39.1"):
+        recording.check_recording(p)
+    recording.sidecar_path(p).write_text("{not json")
+    with pytest.raises(gg.RecordingError, match="malformed"):
+        recording.check_recording(p)
+
+
+def test_junk_file_is_not_a_recording(tmp_path):
+    p = tmp_path / "junk.rrd"
+    p.write_bytes(b"hello world " * 10)
+    with pytest.raises(gg.RecordingError, match="not a rerun recording"):
+        recording.check_recording(p)
+
+
+def test_unknown_scenario_name_is_reported():
+    with pytest.raises(gg.UnknownLegError, match="forward_trot"):
+        scn.get("moonwalk")
+
+
+def test_interrupted_recording_leaves_no_file_under_the_final_name(monkeypatch, tmp_path, recorded):
+    sc = recorded["forward_trot"][0]
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt("simulated interruption mid-write")
+
+    monkeypatch.setattr(recording, "log_plots", boom)
+    target = tmp_path / "trot.rrd"
+    with pytest.raises(KeyboardInterrupt):
+        recording.record(sc, target)
+    assert not target.exists() and not recording.sidecar_path(target).exists()
+    assert list(tmp_path.iterdir()) == []
+    # an earlier complete recording survives an interrupted re-recording untouched
+    monkeypatch.undo()
+    recording.record(sc, target)
+    before = target.read_bytes()
+    monkeypatch.setattr(recording, "log_plots", boom)
+    with pytest.raises(KeyboardInterrupt):
+        recording.record(sc, target)
+    assert target.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["trot.json", "trot.rrd"]
+
+
+# ---------------------------------------------------------------------- command line
+
+
+@pytest.fixture
+def parser():
+    p = argparse.ArgumentParser(prog="geogait")
+    cli_record.add_parsers(p.add_subparsers(dest="command"))
+    return p
+
+
+def run(parser, argv):
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+def test_cli_record_list(parser, capsys):
+    assert run(parser, ["record", "--list"]) == 0
+    out = capsys.readouterr().out
+    for name, (title, _) in scn.TITLES.items():
+        assert name in out and title in out
+
+
+def test_cli_record_scenario_and_custom_gait(parser, capsys, tmp_path):
+    assert run(parser, ["record", "fourbar_gait", "--smoke", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    p = tmp_path / "fourbar_gait.rrd"
+    assert str(p) in out and ("kB" in out or "MB" in out)
+    recording.check_recording(p)
+    target = tmp_path / "mine.rrd"
+    argv = ["record", "--gait", "trot", "--scale", "-1", "1", "--slide", "0", "0", "--cycles", "2",
+            "--smoke", "--out", str(target)]
+    assert run(parser, argv) == 0
+    b = read(target)
+    x = scalars(b, "/plots/pose/x")[1][-1]
+    z = gg.TwoBeatGait("trot", u1=(-1, 1)).net_displacement()
+    assert x == pytest.approx(gg.se2.power(z, 2)[0], abs=1e-12)
+
+
+def test_cli_record_default_folder(parser, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert run(parser, ["record", "forward_trot", "--smoke"]) == 0
+    assert (tmp_path / "build" / "recordings" / "forward_trot.rrd").is_file()
+
+
+def test_cli_record_bad_inputs_exit_1(parser, capsys, tmp_path):
+    assert run(parser, ["record", "moonwalk", "--out", str(tmp_path)]) == 1
+    assert "forward_trot" in capsys.readouterr().err
+    assert run(parser, ["record", "--gait", "trot", "--scale", "2", "1", "--out", str(tmp_path)]) == 1
+    assert "outside the allowed range" in capsys.readouterr().err
+    assert run(parser, ["record"]) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_replay_resolves_names_and_checks(parser, capsys, tmp_path, monkeypatch, recorded):
+    assert cli_record.resolve_recording("forward_trot") == Path("build/recordings/forward_trot.rrd")
+    assert cli_record.resolve_recording("x/y.rrd") == Path("x/y.rrd")
+    monkeypatch.chdir(tmp_path)
+    assert run(parser, ["replay", "forward_trot"]) == 1  # not recorded here
+    assert "does not exist" in capsys.readouterr().err
+    args = parser.parse_args(["replay", "forward_trot", "--web", "--port", "9191"])
+    assert args.web and args.port == 9191
+
+
+def test_cli_replay_without_display_suggests_web(parser, capsys, recorded):
+    path = recorded["forward_trot"][1]
+    assert run(parser, ["replay", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "no display" in err and "--web" in err
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.timeout(60)
+def test_web_viewer_serves_on_localhost_and_stops(recorded):
+    path = recorded["forward_trot"][1]
+    proc, url = cli_record.start_web_viewer(path, port=0)
+    try:
+        assert url.startswith("http://127.0.0.1:")
+        base = url.split("?")[0]
+        with urllib.request.urlopen(base, timeout=10) as r:
+            assert r.status == 200
+            assert b"<html" in r.read(2000).lower()
+    finally:
+        cli_record.stop_process(proc)
+    assert proc.poll() is not None
+    assert not _group_alive(proc.pid)
+
+
+@pytest.mark.timeout(60)
+def test_cli_replay_web_stops_its_processes_on_ctrl_c(parser, capsys, recorded, monkeypatch):
+    started = []
+    orig = cli_record.start_web_viewer
+
+    def start(*a, **k):
+        proc, url = orig(*a, **k)
+        started.append(proc)
+        return proc, url
+
+    def ctrl_c(proc, poll=0.5):
+        assert proc.poll() is None  # the server is running when Ctrl-C arrives
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_record, "start_web_viewer", start)
+    monkeypatch.setattr(cli_record, "wait_for_exit", ctrl_c)
+    assert run(parser, ["replay", str(recorded["forward_trot"][1]), "--web", "--port", "0"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"http://127\.0\.0\.1:\d+/", out)
+    (proc,) = started
+    assert proc.poll() is not None and not _group_alive(proc.pid)
+
+
+def test_main_cli_routes_record_list_if_present(capsys):
+    cli = pytest.importorskip("geogait.cli")
+    if not hasattr(cli, "main"):
+        pytest.skip("geogait.cli has no main() yet")
+    assert cli.main(["record", "--list"]) == 0
+    assert "forward_trot" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------------- animation
+
+
+def test_animation_html_has_frames_and_no_internet_urls(recorded, tmp_path):
+    sc = recorded["forward_trot"][0]
+    html = animate.trajectory_html(sc.trajectory, sc.stances, frames=6)
+    assert html.count("data:image/png;base64,") == 6
+    assert not re.search(r"https?://", html)
+    p = animate.animation_file(sc.trajectory, tmp_path / "trot.html", frames=3, title=sc.title)
+    page = p.read_text()
+    assert page.startswith("<!DOCTYPE html>") and page.count("data:image/png;base64,") == 3
+    assert not re.search(r"https?://", page)
+    assert p.stat().st_size < 2_000_000
