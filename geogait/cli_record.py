@@ -258,10 +258,24 @@ def cmd_replay(args) -> int:
         _err(str(e))
         return EXIT_ERROR
     print(f"web viewer: {url}\n(serving on 127.0.0.1 only; press Ctrl-C to stop)", flush=True)
+    previous = _on_sigterm_interrupt()
     try:
         wait_for_exit(proc)
     except KeyboardInterrupt:
         print("stopping the viewer")
     finally:
         stop_process(proc)
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return EXIT_OK
+
+
+def _on_sigterm_interrupt():
+    """Make SIGTERM act like Ctrl-C (so the viewer is stopped too); returns the old handler."""
+    def interrupt(_sig, _frame):
+        raise KeyboardInterrupt
+
+    try:
+        return signal.signal(signal.SIGTERM, interrupt)
+    except ValueError:  # not the main thread
+        return None
