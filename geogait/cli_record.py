@@ -32,8 +32,18 @@ from . import scenarios as scn
 from .errors import GeogaitError
 from .systems import GAIT_PAIRS
 
-__all__ = ["add_parsers", "cmd_record", "cmd_replay", "resolve_recording", "rerun_binary",
-           "start_web_viewer", "stop_process", "wait_for_exit", "has_display", "DEFAULT_DIR"]
+__all__ = [
+    "add_parsers",
+    "cmd_record",
+    "cmd_replay",
+    "resolve_recording",
+    "rerun_binary",
+    "start_web_viewer",
+    "stop_process",
+    "wait_for_exit",
+    "has_display",
+    "DEFAULT_DIR",
+]
 
 #: Where recordings go unless ``--out`` says otherwise.
 DEFAULT_DIR = Path("build/recordings")
@@ -43,26 +53,44 @@ EXIT_OK, EXIT_ERROR, EXIT_NO_DISPLAY = 0, 1, 2
 def add_parsers(subparsers) -> None:
     """Add the ``record`` and ``replay`` sub-commands to an ``argparse`` sub-parsers object."""
     rec = subparsers.add_parser(
-        "record", help="write a rerun recording (.rrd) of a scenario or of any gait",
+        "record",
+        help="write a rerun recording (.rrd) of a scenario or of any gait",
         description="Write a rerun recording of a named scenario (see --list) or of any "
-                    "two-beat gait given by its inputs (--gait/--scale/--slide/--cycles).")
+        "two-beat gait given by its inputs (--gait/--scale/--slide/--cycles).",
+    )
     rec.add_argument("name", nargs="?", help="scenario name (see --list)")
     rec.add_argument("--list", action="store_true", help="list the scenarios and exit")
     rec.add_argument("--out", help=f"output .rrd file or folder (default {DEFAULT_DIR}/)")
     rec.add_argument("--smoke", action="store_true", help="few samples per cycle (quick check)")
     rec.add_argument("--gait", choices=sorted(GAIT_PAIRS), help="record this gait instead")
-    rec.add_argument("--scale", nargs=2, type=float, metavar=("U1A", "U1B"), default=(1.0, 1.0),
-                     help="scaling inputs u1 of the two subgaits (default 1 1)")
-    rec.add_argument("--slide", nargs=2, type=float, metavar=("U2A", "U2B"), default=(0.0, 0.0),
-                     help="sliding inputs u2 of the two subgaits (default 0 0)")
+    rec.add_argument(
+        "--scale",
+        nargs=2,
+        type=float,
+        metavar=("U1A", "U1B"),
+        default=(1.0, 1.0),
+        help="scaling inputs u1 of the two subgaits (default 1 1)",
+    )
+    rec.add_argument(
+        "--slide",
+        nargs=2,
+        type=float,
+        metavar=("U2A", "U2B"),
+        default=(0.0, 0.0),
+        help="sliding inputs u2 of the two subgaits (default 0 0)",
+    )
     rec.add_argument("--cycles", type=int, default=3, help="gait cycles (default 3)")
     rec.set_defaults(func=cmd_record)
 
     rep = subparsers.add_parser(
-        "replay", help="open a recording in rerun's viewer (native, or --web in a browser)",
+        "replay",
+        help="open a recording in rerun's viewer (native, or --web in a browser)",
         description="Check a recording and open it in rerun's native viewer, or serve rerun's "
-                    "bundled web viewer on 127.0.0.1 with --web.")
-    rep.add_argument("target", help=f"scenario name (resolved to {DEFAULT_DIR}/NAME.rrd) or .rrd path")
+        "bundled web viewer on 127.0.0.1 with --web.",
+    )
+    rep.add_argument(
+        "target", help=f"scenario name (resolved to {DEFAULT_DIR}/NAME.rrd) or .rrd path"
+    )
     rep.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
     rep.add_argument("--port", type=int, default=9090, help="web viewer HTTP port (default 9090)")
     rep.set_defaults(func=cmd_replay)
@@ -97,8 +125,9 @@ def cmd_record(args) -> int:
             if args.name:
                 _err("give either a scenario NAME or --gait, not both")
                 return EXIT_ERROR
-            sc = scn.custom(args.gait, tuple(args.scale), tuple(args.slide), args.cycles,
-                            smoke=args.smoke)
+            sc = scn.custom(
+                args.gait, tuple(args.scale), tuple(args.slide), args.cycles, smoke=args.smoke
+            )
         elif args.name:
             sc = scn.get(args.name, smoke=args.smoke)
         else:
@@ -113,7 +142,7 @@ def cmd_record(args) -> int:
 
 
 def resolve_recording(target) -> Path:
-    """``NAME`` -> ``build/recordings/NAME.rrd``; a path (anything with a ``/`` or ``.rrd``) as is."""
+    """``NAME`` -> ``build/recordings/NAME.rrd``; a path (with a ``/`` or ``.rrd``) as is."""
     t = str(target)
     if t.endswith(".rrd") or os.sep in t or "/" in t:
         return Path(t)
@@ -131,7 +160,9 @@ def rerun_binary() -> str:
     try:
         import rerun_cli
 
-        exe = Path(rerun_cli.__file__).parent / ("rerun.exe" if sys.platform.startswith("win") else "rerun")
+        exe = Path(rerun_cli.__file__).parent / (
+            "rerun.exe" if sys.platform.startswith("win") else "rerun"
+        )
         if exe.is_file():
             return str(exe)
     except ImportError:
@@ -176,15 +207,32 @@ def start_web_viewer(path, port: int = 9090, timeout: float = 20.0):
     """
     port = int(port) or _free_port()
     grpc = _free_port()
-    cmd = [rerun_binary(), "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port", str(port),
-           "--port", str(grpc), str(path)]
+    cmd = [
+        rerun_binary(),
+        "--serve-web",
+        "--bind",
+        "127.0.0.1",
+        "--web-viewer-port",
+        str(port),
+        "--port",
+        str(grpc),
+        str(path),
+    ]
     env = dict(os.environ, BROWSER="true")
-    proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True, env=env)
+    proc = subprocess.Popen(
+        cmd,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+        env=env,
+    )
     if not _wait_port(port, proc, timeout):
         stop_process(proc)
-        raise GeogaitError(f"the rerun web viewer did not start on 127.0.0.1:{port} "
-                           "(is the port in use? try --port N)")
+        raise GeogaitError(
+            f"the rerun web viewer did not start on 127.0.0.1:{port} "
+            "(is the port in use? try --port N)"
+        )
     url = f"http://127.0.0.1:{port}/?url={quote(f'rerun+http://127.0.0.1:{grpc}/proxy', safe='')}"
     return proc, url
 
@@ -230,7 +278,7 @@ def wait_for_exit(proc, poll: float = 0.5) -> None:
 
 
 def cmd_replay(args) -> int:
-    """Handler of ``replay``: 0 on success, 1 for a bad recording, 2 without a display (no --web)."""
+    """Handler of ``replay``: 0 on success, 1 for a bad recording, 2 with no display (no --web)."""
     from .recording import check_recording
 
     path = resolve_recording(args.target)
@@ -239,12 +287,16 @@ def cmd_replay(args) -> int:
     except GeogaitError as e:
         _err(str(e))
         return EXIT_ERROR
-    print(f"{path}: rerun {info['rerun_version']} recording, {_size(info['bytes'])}, "
-          f"{len(info['entities'])} entities")
+    print(
+        f"{path}: rerun {info['rerun_version']} recording, {_size(info['bytes'])}, "
+        f"{len(info['entities'])} entities"
+    )
     if not args.web:
         if not has_display():
-            _err("no display (neither DISPLAY nor WAYLAND_DISPLAY is set), so the native viewer "
-                 f"cannot open; serve the web viewer instead: replay {args.target} --web")
+            _err(
+                "no display (neither DISPLAY nor WAYLAND_DISPLAY is set), so the native viewer "
+                f"cannot open; serve the web viewer instead: replay {args.target} --web"
+            )
             return EXIT_NO_DISPLAY
         proc = subprocess.Popen([rerun_binary(), str(path)], start_new_session=True)
         try:
@@ -272,6 +324,7 @@ def cmd_replay(args) -> int:
 
 def _on_sigterm_interrupt():
     """Make SIGTERM act like Ctrl-C (so the viewer is stopped too); returns the old handler."""
+
     def interrupt(_sig, _frame):
         raise KeyboardInterrupt
 

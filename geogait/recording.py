@@ -49,8 +49,15 @@ from . import __version__ as GEOGAIT_VERSION
 from . import scenarios as scn
 from .errors import RecordingError
 
-__all__ = ["record", "record_trajectory", "check_recording", "blueprint", "sidecar_path",
-           "SIDECAR_SCHEMA", "TIMELINES"]
+__all__ = [
+    "record",
+    "record_trajectory",
+    "check_recording",
+    "blueprint",
+    "sidecar_path",
+    "SIDECAR_SCHEMA",
+    "TIMELINES",
+]
 
 SIDECAR_SCHEMA, SIDECAR_VERSION = "geogait.recording", 1
 #: Timeline name -> meaning (also written to the sidecar).
@@ -70,7 +77,12 @@ FOOTHOLD = (150, 40, 40)
 CONTOUR = (175, 175, 175)
 WINDOW = (80, 80, 80)
 STANCE_PATH = (203, 75, 22)
-SERIES = {"x": (31, 119, 180), "y": (255, 127, 14), "theta": (44, 160, 44), "phase": (100, 100, 100)}
+SERIES = {
+    "x": (31, 119, 180),
+    "y": (255, 127, 14),
+    "theta": (44, 160, 44),
+    "phase": (100, 100, 100),
+}
 LEG_SERIES = [(214, 39, 40), (148, 103, 189), (140, 86, 75), (227, 119, 194)]
 FLIP_Y = rr.Transform3D(scale=[1.0, -1.0, 1.0])
 MAX_TRACE = 400  # points per step of the growing path
@@ -85,7 +97,7 @@ def sidecar_path(path) -> Path:
 
 
 def blueprint(stance_names, world_bounds, shape_limits) -> rrb.Blueprint:
-    """The recording's layout: world | shape spaces | time series, with the description below the world.
+    """The recording's layout: world (description below) | shape spaces | time series.
 
     Parameters
     ----------
@@ -96,21 +108,33 @@ def blueprint(stance_names, world_bounds, shape_limits) -> rrb.Blueprint:
     shape_limits : list of array, shape (2, 2)
         Swing window of each stance pair.
     """
+
     def bounds(b):  # the views show y flipped (see FLIP_Y)
         b = np.asarray(b, float)
         return rrb.VisualBounds2D(x_range=[b[0, 0], b[0, 1]], y_range=[-b[1, 1], -b[1, 0]])
 
-    world = rrb.Spatial2DView(name="World (x right, y forward)", origin="/", contents="+ /world/**",
-                              visual_bounds=bounds(world_bounds))
-    shapes = [rrb.Spatial2DView(name=f"Shape space {s} (alpha_{s[1]} right, alpha_{s[2]} up)",
-                                origin="/", contents=f"+ /shape/{s}/**", visual_bounds=bounds(lim))
-              for s, lim in zip(stance_names, shape_limits)]
+    world = rrb.Spatial2DView(
+        name="World (x right, y forward)",
+        origin="/",
+        contents="+ /world/**",
+        visual_bounds=bounds(world_bounds),
+    )
+    shapes = [
+        rrb.Spatial2DView(
+            name=f"Shape space {s} (alpha_{s[1]} right, alpha_{s[2]} up)",
+            origin="/",
+            contents=f"+ /shape/{s}/**",
+            visual_bounds=bounds(lim),
+        )
+        for s, lim in zip(stance_names, shape_limits)
+    ]
     plots = rrb.Vertical(
         rrb.TimeSeriesView(name="Body pose (x, y, theta)", origin="/plots/pose"),
         rrb.TimeSeriesView(name="Gait phase and contact", origin="/plots/gait"),
     )
-    left = rrb.Vertical(world, rrb.TextDocumentView(name="Scenario", origin="/description"),
-                        row_shares=[3, 1])
+    left = rrb.Vertical(
+        world, rrb.TextDocumentView(name="Scenario", origin="/description"), row_shares=[3, 1]
+    )
     return rrb.Blueprint(
         rrb.Horizontal(left, rrb.Vertical(*shapes), plots, column_shares=[3, 2, 2]),
         rrb.TimePanel(timeline="gait_time", play_state="paused", loop_mode="all"),
@@ -135,21 +159,34 @@ def _rgb(c, n):
 
 def log_description(rec, name, title, figure, description, params) -> None:
     """Static markdown at ``description``."""
-    md = "\n".join([
-        f"# {title or name}", "",
-        f"*{figure} of Prasad, Hatton and Jayaram, RA-L 2024.*" if figure else "", "",
-        description, "",
-        "## Reading the views", "",
-        "- **World**: body (dark outline), legs, stance feet large red, swing feet small blue; "
-        "dark red dots are the pinned footholds so far; grey is the whole body path, green the "
-        "path so far.",
-        "- **Shape space**: grey level sets of F (the squared distance of the pinned feet); the "
-        "orange line is the stance path; the dot is the current shape (red in stance, blue in "
-        "swing); the black star marks a singular shape.",
-        "- **Timelines**: `step` (sample), `gait_time` (one gait cycle = 1 s) and `cycle`.", "",
-        "## Parameters", "", "```json", json.dumps(params, indent=1), "```", "",
-        f"geogait {GEOGAIT_VERSION}, rerun-sdk {rr.__version__}.",
-    ])
+    md = "\n".join(
+        [
+            f"# {title or name}",
+            "",
+            f"*{figure} of Prasad, Hatton and Jayaram, RA-L 2024.*" if figure else "",
+            "",
+            description,
+            "",
+            "## Reading the views",
+            "",
+            "- **World**: body (dark outline), legs, stance feet large red, swing feet small blue; "
+            "dark red dots are the pinned footholds so far; grey is the whole body path, green the "
+            "path so far.",
+            "- **Shape space**: grey level sets of F (the squared distance of the pinned feet); "
+            "the "
+            "orange line is the stance path; the dot is the current shape (red in stance, blue in "
+            "swing); the black star marks a singular shape.",
+            "- **Timelines**: `step` (sample), `gait_time` (one gait cycle = 1 s) and `cycle`.",
+            "",
+            "## Parameters",
+            "",
+            "```json",
+            json.dumps(params, indent=1),
+            "```",
+            "",
+            f"geogait {GEOGAIT_VERSION}, rerun-sdk {rr.__version__}.",
+        ]
+    )
     rec.log("description", rr.TextDocument(md, media_type=rr.MediaType.MARKDOWN), static=True)
 
 
@@ -157,12 +194,17 @@ def log_body(rec, tr, geom, idx) -> None:
     """Body outline, hips and body centre at every step."""
     n = len(tr)
     rec.log("world", FLIP_Y, static=True)
-    rec.log("world/robot/body", rr.LineStrips2D.from_fields(colors=[BODY], radii=[0.04]), static=True)
+    rec.log(
+        "world/robot/body", rr.LineStrips2D.from_fields(colors=[BODY], radii=[0.04]), static=True
+    )
     rec.send_columns("world/robot/body", idx, rr.LineStrips2D.columns(strips=geom.body))
     n_legs = geom.hips.shape[1]
     rec.log("world/robot/hips", rr.Points2D.from_fields(colors=[BODY], radii=[0.06]), static=True)
-    rec.send_columns("world/robot/hips", idx,
-                     rr.Points2D.columns(positions=geom.hips.reshape(-1, 2)).partition([n_legs] * n))
+    rec.send_columns(
+        "world/robot/hips",
+        idx,
+        rr.Points2D.columns(positions=geom.hips.reshape(-1, 2)).partition([n_legs] * n),
+    )
     rec.log("world/robot/centre", rr.Points2D.from_fields(colors=[BODY], radii=[0.05]), static=True)
     rec.send_columns("world/robot/centre", idx, rr.Points2D.columns(positions=tr.pose[:, :2]))
 
@@ -176,16 +218,26 @@ def log_legs(rec, tr, geom, idx) -> None:
         rec.send_columns(base, idx, rr.LineStrips2D.columns(strips=strips))
         c = tr.contact[:, k]
         colors = np.where(c[:, None], _rgb(STANCE, len(c)), _rgb(SWING, len(c)))
-        rec.log(f"{base}/foot", rr.Points2D.from_fields(labels=[str(k + 1)], show_labels=[True]),
-                static=True)
-        rec.send_columns(f"{base}/foot", idx, rr.Points2D.columns(
-            positions=geom.feet[:, k], colors=colors, radii=np.where(c, 0.12, 0.07)))
+        rec.log(
+            f"{base}/foot",
+            rr.Points2D.from_fields(labels=[str(k + 1)], show_labels=[True]),
+            static=True,
+        )
+        rec.send_columns(
+            f"{base}/foot",
+            idx,
+            rr.Points2D.columns(
+                positions=geom.feet[:, k], colors=colors, radii=np.where(c, 0.12, 0.07)
+            ),
+        )
 
 
 def log_footholds(rec, tr, geom, idx) -> None:
     """The pinned foot positions so far (one dot per touch-down)."""
     flat, lengths = scn.growing(geom.foothold, geom.foothold_step, len(tr))
-    rec.log("world/footholds", rr.Points2D.from_fields(colors=[FOOTHOLD], radii=[0.05]), static=True)
+    rec.log(
+        "world/footholds", rr.Points2D.from_fields(colors=[FOOTHOLD], radii=[0.05]), static=True
+    )
     rec.send_columns("world/footholds", idx, rr.Points2D.columns(positions=flat).partition(lengths))
 
 
@@ -195,36 +247,61 @@ def log_path(rec, tr, idx) -> None:
     rec.log("world/path/full", rr.LineStrips2D([xy], colors=[PATH], radii=[0.015]), static=True)
     flat, lengths = scn.growing(xy, np.arange(len(xy)), len(xy), MAX_TRACE)
     strips = np.split(flat, np.cumsum(lengths)[:-1])
-    rec.log("world/path/trace", rr.LineStrips2D.from_fields(colors=[TRACE], radii=[0.03]), static=True)
+    rec.log(
+        "world/path/trace", rr.LineStrips2D.from_fields(colors=[TRACE], radii=[0.03]), static=True
+    )
     rec.send_columns("world/path/trace", idx, rr.LineStrips2D.columns(strips=strips))
 
 
 def log_shape_space(rec, tr, stance, idx, smoke: bool = False) -> None:
-    """One stance pair's shape space: contours, window, singular shapes, stance paths, current shape."""
+    """One pair's shape space: contours, window, singular shapes, stance paths, current shape."""
     sp = scn.shape_space(stance, n_levels=6 if smoke else 10, n_points=200 if smoke else 400)
     base = f"shape/{sp.name}"
     rec.log(base, FLIP_Y, static=True)
     if sp.contours:
-        rec.log(f"{base}/contours", rr.LineStrips2D(sp.contours, colors=[CONTOUR], radii=[0.006],
-                                                    labels=[f"F = {v:.2f}" for v in sp.contour_levels],
-                                                    show_labels=[False]), static=True)
+        rec.log(
+            f"{base}/contours",
+            rr.LineStrips2D(
+                sp.contours,
+                colors=[CONTOUR],
+                radii=[0.006],
+                labels=[f"F = {v:.2f}" for v in sp.contour_levels],
+                show_labels=[False],
+            ),
+            static=True,
+        )
     lim = sp.limits
-    box = [[lim[0, 0], lim[1, 0]], [lim[0, 1], lim[1, 0]], [lim[0, 1], lim[1, 1]],
-           [lim[0, 0], lim[1, 1]], [lim[0, 0], lim[1, 0]]]
+    box = [
+        [lim[0, 0], lim[1, 0]],
+        [lim[0, 1], lim[1, 0]],
+        [lim[0, 1], lim[1, 1]],
+        [lim[0, 0], lim[1, 1]],
+        [lim[0, 0], lim[1, 0]],
+    ]
     rec.log(f"{base}/window", rr.LineStrips2D([box], colors=[WINDOW], radii=[0.008]), static=True)
     if len(sp.singular):
-        rec.log(f"{base}/singular", rr.Points2D(sp.singular, colors=[(0, 0, 0)], radii=[0.05],
-                                                labels=["singular"] * len(sp.singular)), static=True)
+        rec.log(
+            f"{base}/singular",
+            rr.Points2D(
+                sp.singular,
+                colors=[(0, 0, 0)],
+                radii=[0.05],
+                labels=["singular"] * len(sp.singular),
+            ),
+            static=True,
+        )
     paths = scn.stance_paths(tr, stance)
     if paths:
-        rec.log(f"{base}/path", rr.LineStrips2D(paths, colors=[STANCE_PATH], radii=[0.015]),
-                static=True)
+        rec.log(
+            f"{base}/path", rr.LineStrips2D(paths, colors=[STANCE_PATH], radii=[0.015]), static=True
+        )
     cols = [k - 1 for k in stance.pair]
     both = tr.contact[:, cols].all(-1)
     colors = np.where(both[:, None], _rgb(STANCE, len(tr)), _rgb(SWING, len(tr)))
     rec.log(f"{base}/current", rr.Points2D.from_fields(radii=[0.05]), static=True)
-    rec.send_columns(f"{base}/current", idx,
-                     rr.Points2D.columns(positions=tr.alpha[:, cols], colors=colors))
+    rec.send_columns(
+        f"{base}/current", idx, rr.Points2D.columns(positions=tr.alpha[:, cols], colors=colors)
+    )
 
 
 def log_plots(rec, tr, idx) -> None:
@@ -232,13 +309,19 @@ def log_plots(rec, tr, idx) -> None:
     for k, key in enumerate(("x", "y", "theta")):
         rec.log(f"plots/pose/{key}", rr.SeriesLines(colors=[SERIES[key]], names=[key]), static=True)
         rec.send_columns(f"plots/pose/{key}", idx, rr.Scalars.columns(scalars=tr.pose[:, k]))
-    rec.log("plots/gait/phase", rr.SeriesLines(colors=[SERIES["phase"]], names=["phase tau (rad)"]),
-            static=True)
+    rec.log(
+        "plots/gait/phase",
+        rr.SeriesLines(colors=[SERIES["phase"]], names=["phase tau (rad)"]),
+        static=True,
+    )
     rec.send_columns("plots/gait/phase", idx, rr.Scalars.columns(scalars=scn.gait_phase(tr.tau)))
     for k in range(tr.contact.shape[1]):
         path = f"plots/gait/contact/{k + 1}"
-        rec.log(path, rr.SeriesLines(colors=[LEG_SERIES[k % 4]], names=[f"leg {k + 1} in contact"]),
-                static=True)
+        rec.log(
+            path,
+            rr.SeriesLines(colors=[LEG_SERIES[k % 4]], names=[f"leg {k + 1} in contact"]),
+            static=True,
+        )
         rec.send_columns(path, idx, rr.Scalars.columns(scalars=tr.contact[:, k].astype(float)))
 
 
@@ -247,14 +330,31 @@ def log_plots(rec, tr, idx) -> None:
 
 def _sidecar(name, title, figure, params, n, rrd_name) -> dict:
     return {
-        "schema": SIDECAR_SCHEMA, "version": SIDECAR_VERSION, "name": name, "title": title,
-        "figure": figure, "rrd": rrd_name, "rerun_sdk": rr.__version__,
-        "geogait": GEOGAIT_VERSION, "samples": int(n), "timelines": TIMELINES, "params": params,
+        "schema": SIDECAR_SCHEMA,
+        "version": SIDECAR_VERSION,
+        "name": name,
+        "title": title,
+        "figure": figure,
+        "rrd": rrd_name,
+        "rerun_sdk": rr.__version__,
+        "geogait": GEOGAIT_VERSION,
+        "samples": int(n),
+        "timelines": TIMELINES,
+        "params": params,
     }
 
 
-def record_trajectory(trajectory, path, name: str, description: str = "", params=None, stances=(),
-                      title: str = "", figure: str = "", smoke: bool = False) -> Path:
+def record_trajectory(
+    trajectory,
+    path,
+    name: str,
+    description: str = "",
+    params=None,
+    stances=(),
+    title: str = "",
+    figure: str = "",
+    smoke: bool = False,
+) -> Path:
     """Write ``trajectory`` as a rerun recording at ``path`` (and the sidecar ``<name>.json``).
 
     Parameters
@@ -311,11 +411,19 @@ def record_trajectory(trajectory, path, name: str, description: str = "", params
 
 
 def record(scenario, path=None, out_dir="build/recordings") -> Path:
-    """Record a :class:`~geogait.scenarios.Scenario` to ``path`` (default ``<out_dir>/<name>.rrd``)."""
+    """Record a :class:`~geogait.scenarios.Scenario` (default path ``<out_dir>/<name>.rrd``)."""
     path = Path(out_dir) / f"{scenario.name}.rrd" if path is None else Path(path)
-    return record_trajectory(scenario.trajectory, path, scenario.name, scenario.description,
-                             scenario.params, scenario.stances, scenario.title, scenario.figure,
-                             smoke=bool(scenario.params.get("smoke", False)))
+    return record_trajectory(
+        scenario.trajectory,
+        path,
+        scenario.name,
+        scenario.description,
+        scenario.params,
+        scenario.stances,
+        scenario.title,
+        scenario.figure,
+        smoke=bool(scenario.params.get("smoke", False)),
+    )
 
 
 # ---------------------------------------------------------------------- checking
@@ -361,11 +469,14 @@ def check_recording(path) -> dict:
     ver_s = ".".join(map(str, ver))
     if ver[:2] != ours[:2]:
         raise RecordingError(
-            f"{p} was written by rerun {ver_s} but this environment has rerun-sdk {rr.__version__}; "
+            f"{p} was written by rerun {ver_s} but this environment has rerun-sdk "
+            f"{rr.__version__}; "
             f"{redo}, or open it with rerun {ver_s}"
         )
     if tail[:8] != b"RRF2FOOT":
-        raise RecordingError(f"{p} is truncated (no end-of-file footer; the write was interrupted); {redo}")
+        raise RecordingError(
+            f"{p} is truncated (no end-of-file footer; the write was interrupted); {redo}"
+        )
     side, sidecar = sidecar_path(p), None
     if side.is_file():
         try:
@@ -392,7 +503,11 @@ def check_recording(path) -> dict:
     if not recs:
         raise RecordingError(f"{p} holds no recording; {redo}")
     return {
-        "path": str(p), "bytes": size, "rerun_version": ver_s,
-        "application_id": recs[0].application_id, "chunks": len(chunks),
-        "entities": sorted({str(c.entity_path) for c in chunks}), "sidecar": sidecar,
+        "path": str(p),
+        "bytes": size,
+        "rerun_version": ver_s,
+        "application_id": recs[0].application_id,
+        "chunks": len(chunks),
+        "entities": sorted({str(c.entity_path) for c in chunks}),
+        "sidecar": sidecar,
     }

@@ -73,8 +73,7 @@ TITLES = {
     "fourbar_gait": ("Four-bar S12 subgait on the theta-panel zero contour", "Fig. 2g"),
     "forward_trot": ("Fiducial forward trot, u1 = (1, 1), five cycles", "Fig. 4b"),
     "speed_control": ("Speed control: labelled gaits 1-3, five cycles each", "Fig. 6b"),
-    "direction_control": ("Course control: circular scaling gains a = 0.1, 0.4, 0.7",
-                          "Fig. 6c"),
+    "direction_control": ("Course control: circular scaling gains a = 0.1, 0.4, 0.7", "Fig. 6c"),
     "steering_composite": ("Steering composite: labelled gaits 4-15 in sequence", "Fig. 6f"),
 }
 
@@ -113,7 +112,7 @@ class Scenario:
 
 
 def net_displacement(sc: Scenario) -> np.ndarray:
-    """Net displacement of the scenario's gaits run in sequence, ``prod_k z_k^cycles_k``, ``(3,)``."""
+    """Net displacement of the scenario's gaits in sequence, ``prod_k z_k^cycles_k``, ``(3,)``."""
     g = se2.identity()
     for gait, cycles in sc.gaits:
         z = gait.net_displacement() if hasattr(gait, "net_displacement") else gait.displacement()
@@ -130,8 +129,9 @@ def _n(smoke: bool, n_per_cycle: int | None) -> int:
 def _inputs_md(gaits) -> str:
     rows = ["| # | gait | u1 | u2 | cycles |", "|---|---|---|---|---|"]
     for k, (g, c) in enumerate(gaits, 1):
-        rows.append(f"| {k} | {g.name} | ({g.u1[0]:g}, {g.u1[1]:g}) | ({g.u2[0]:g}, {g.u2[1]:g}) "
-                    f"| {c} |")
+        rows.append(
+            f"| {k} | {g.name} | ({g.u1[0]:g}, {g.u1[1]:g}) | ({g.u2[0]:g}, {g.u2[1]:g}) | {c} |"
+        )
     return "\n".join(rows)
 
 
@@ -166,9 +166,17 @@ def fourbar_gait(smoke: bool = False, cycles: int = 3, n_per_cycle: int | None =
     z = sg.displacement()
     title, fig = TITLES["fourbar_gait"]
     params = {
-        "system": "four-bar", "pair": "S12", "alpha_star": [round(float(v), 12) for v in a_star],
-        "F_level": round(float(s12.F(a_star)), 12), "t0": T0[0], "tpi": T0[1], "u1": 1.0,
-        "u2": 0.0, "cycles": int(cycles), "n_per_cycle": n, "smoke": bool(smoke),
+        "system": "four-bar",
+        "pair": "S12",
+        "alpha_star": [round(float(v), 12) for v in a_star],
+        "F_level": round(float(s12.F(a_star)), 12),
+        "t0": T0[0],
+        "tpi": T0[1],
+        "u1": 1.0,
+        "u2": 0.0,
+        "cycles": int(cycles),
+        "n_per_cycle": n,
+        "smoke": bool(smoke),
         "samples": len(tr),
     }
     desc = (
@@ -178,7 +186,8 @@ def fourbar_gait(smoke: bool = False, cycles: int = 3, n_per_cycle: int | None =
         "alpha_1 = alpha_2, the zero contour of the theta-panel, so the stance path is "
         "symmetric about it and the body has no net turn over a cycle (it turns and turns "
         "back during the stance). The stance flows clockwise along the "
-        f"level set F = {s12.F(a_star):.4f} for arc length t0 + tpi = 1.6; the swing retraces it.\n\n"
+        f"level set F = {s12.F(a_star):.4f} for arc length t0 + tpi = 1.6; the swing "
+        "retraces it.\n\n"
         f"Per cycle the body moves by z = ({z[0]:.4f}, {z[1]:.4f}, {z[2]:.1e}) in its own frame "
         f"(exact, closed form), over {cycles} cycles."
     )
@@ -226,16 +235,20 @@ def speed_control(smoke: bool = False, n_per_cycle: int | None = None) -> Scenar
         "but not the heading (the theta-panels are skew-symmetric).\n\n"
         "One composite run from the identity, five cycles per gait, each gait starting where "
         "the last ended. Forward distance per cycle: "
-        + ", ".join(f"gait {k}: {s:.4f}" for k, s in enumerate(steps, 1)) + ".\n\n"
+        + ", ".join(f"gait {k}: {s:.4f}" for k, s in enumerate(steps, 1))
+        + ".\n\n"
         + _inputs_md(gaits)
     )
-    params = {"labels": [1, 2, 3], "gaits": [{"u1": list(g.u1), "u2": list(g.u2), "cycles": c}
-                                             for g, c in gaits]}
+    params = {
+        "labels": [1, 2, 3],
+        "gaits": [{"u1": list(g.u1), "u2": list(g.u2), "cycles": c} for g, c in gaits],
+    }
     return _two_beat("speed_control", gaits, n, desc, params, smoke)
 
 
-def direction_control(smoke: bool = False, gains=(0.1, 0.4, 0.7), n_dirs: int = 8,
-                      n_per_cycle: int | None = None) -> Scenario:
+def direction_control(
+    smoke: bool = False, gains=(0.1, 0.4, 0.7), n_dirs: int = 8, n_per_cycle: int | None = None
+) -> Scenario:
     r"""Course control with circular gains ``u1 = a (cos delta, sin delta)`` (eq. 15, Fig. 6c).
 
     For each radius ``a`` the run takes one cycle of each gait at
@@ -256,8 +269,13 @@ def direction_control(smoke: bool = False, gains=(0.1, 0.4, 0.7), n_dirs: int = 
         for d, uu in zip(delta, u):
             g = TwoBeatGait("trot", u1=tuple(float(v) for v in uu), u2=(0.0, 0.0))
             gaits.append((g, 1))
-            table.append({"a": float(a), "delta_deg": round(float(np.degrees(d)), 9),
-                          "u1": [float(v) for v in uu]})
+            table.append(
+                {
+                    "a": float(a),
+                    "delta_deg": round(float(np.degrees(d)), 9),
+                    "u1": [float(v) for v in uu],
+                }
+            )
     desc = (
         "Course control without changing heading (Sec. IV-A, eq. 15, Fig. 6c). The scaling "
         "inputs of the forward trot move on circles u1 = a (cos delta, sin delta) for "
@@ -269,13 +287,19 @@ def direction_control(smoke: bool = False, gains=(0.1, 0.4, 0.7), n_dirs: int = 
         "heading unchanged; the loops are wider than tall because the sprawled legs push "
         "mostly along y (translational anisotropy)."
     )
-    params = {"gains": [float(a) for a in gains], "n_dirs": int(n_dirs), "cycles_each": 1,
-              "gaits": table}
+    params = {
+        "gains": [float(a) for a in gains],
+        "n_dirs": int(n_dirs),
+        "cycles_each": 1,
+        "gaits": table,
+    }
     return _two_beat("direction_control", gaits, n, desc, params, smoke)
 
 
 def steering_composite(smoke: bool = False, n_per_cycle: int | None = None) -> Scenario:
-    """The Fig. 6f composite: labelled gaits 4-15, three cycles each (:func:`geogait.control.steering_composite`).
+    """The Fig. 6f composite: labelled gaits 4-15, three cycles each.
+
+    Built by :func:`geogait.control.steering_composite`.
 
     >>> sc = steering_composite(smoke=True)
     >>> len(sc.gaits), sc.params["labels"][0], sc.params["labels"][-1]
@@ -292,10 +316,21 @@ def steering_composite(smoke: bool = False, n_per_cycle: int | None = None) -> S
         "right-displacing trot u1 = (-1, 1), with the sign convention of CONVENTIONS section 8.\n\n"
         + _inputs_md(gaits)
     )
-    params = {"labels": [int(r["label"]) for r in recs], "n_per_cycle": n, "smoke": bool(smoke),
-              "samples": len(tr),
-              "gaits": [{"label": int(r["label"]), "u1": list(r["u1"]), "u2": list(r["u2"]),
-                         "cycles": int(r["cycles"])} for r in recs]}
+    params = {
+        "labels": [int(r["label"]) for r in recs],
+        "n_per_cycle": n,
+        "smoke": bool(smoke),
+        "samples": len(tr),
+        "gaits": [
+            {
+                "label": int(r["label"]),
+                "u1": list(r["u1"]),
+                "u2": list(r["u2"]),
+                "cycles": int(r["cycles"]),
+            }
+            for r in recs
+        ],
+    }
     stances = [gaits[0][0].system.stance(*p) for p in GAIT_PAIRS["trot"]]
     return Scenario("steering_composite", title, desc, params, tr, stances, fig, gaits)
 
@@ -310,8 +345,14 @@ def custom_name(gait: str, scale, slide, cycles: int) -> str:
     return f"{gait}_u1_{f(scale[0])}_{f(scale[1])}_u2_{f(slide[0])}_{f(slide[1])}_x{int(cycles)}"
 
 
-def custom(gait: str = "trot", scale=(1.0, 1.0), slide=(0.0, 0.0), cycles: int = 3,
-           smoke: bool = False, n_per_cycle: int | None = None) -> Scenario:
+def custom(
+    gait: str = "trot",
+    scale=(1.0, 1.0),
+    slide=(0.0, 0.0),
+    cycles: int = 3,
+    smoke: bool = False,
+    n_per_cycle: int | None = None,
+) -> Scenario:
     """Any two-beat gait of the rigid quadruped given by its inputs.
 
     Parameters
@@ -342,8 +383,15 @@ def custom(gait: str = "trot", scale=(1.0, 1.0), slide=(0.0, 0.0), cycles: int =
         f"(turning radius {g.turning_radius():.4g}).\n\n" + _inputs_md([(g, int(cycles))])
     )
     tr = composite([(g, int(cycles))], n_per_cycle=n)
-    params = {"gait": gait, "u1": list(g.u1), "u2": list(g.u2), "cycles": int(cycles),
-              "n_per_cycle": n, "smoke": bool(smoke), "samples": len(tr)}
+    params = {
+        "gait": gait,
+        "u1": list(g.u1),
+        "u2": list(g.u2),
+        "cycles": int(cycles),
+        "n_per_cycle": n,
+        "smoke": bool(smoke),
+        "samples": len(tr),
+    }
     stances = [g.system.stance(*p) for p in g.pairs]
     return Scenario(name, title, desc, params, tr, stances, "", [(g, int(cycles))])
 
@@ -373,7 +421,9 @@ def get(name: str, smoke: bool = False) -> Scenario:
 direction_control, forward_trot, fourbar_gait, speed_control, steering_composite
     """
     if name not in SCENARIOS:
-        raise UnknownLegError(f"unknown scenario {name!r}; choose one of {', '.join(sorted(SCENARIOS))}")
+        raise UnknownLegError(
+            f"unknown scenario {name!r}; choose one of {', '.join(sorted(SCENARIOS))}"
+        )
     return SCENARIOS[name](smoke=smoke)
 
 
@@ -387,7 +437,7 @@ def gait_seconds(tau) -> np.ndarray:
 
 
 def gait_phase(tau) -> np.ndarray:
-    """The phase within the cycle, ``tau mod 2 pi`` in ``[0, 2 pi)``, of accumulated phases ``tau (n,)``.
+    """The phase in the cycle, ``tau mod 2 pi`` in ``[0, 2 pi)``, of accumulated ``tau (n,)``.
 
     A phase within 1e-9 of ``2 pi`` (rounding at a cycle boundary of an accumulated
     ``tau``) is returned as 0, the start of the next cycle, where it belongs.
@@ -587,7 +637,7 @@ class WorldGeometry:
     foothold: np.ndarray
 
     def bounds(self, margin: float = 0.5) -> np.ndarray:
-        """``[[x_min, x_max], [y_min, y_max]]`` of everything drawn, widened by ``margin``, ``(2, 2)``."""
+        """``[[x_min, x_max], [y_min, y_max]]`` of all drawn, widened by ``margin``, ``(2, 2)``."""
         pts = np.concatenate([self.body.reshape(-1, 2), self.feet.reshape(-1, 2)])
         return np.stack([pts.min(0) - margin, pts.max(0) + margin], -1)
 
@@ -603,15 +653,23 @@ def world_geometry(trajectory: Trajectory) -> WorldGeometry:
     22
     """
     tr, system = trajectory, trajectory.system
-    outline = np.asarray(system.body_outline if system.body_outline is not None
-                         else [leg.hip[:2] for leg in system.legs], float)
+    outline = np.asarray(
+        system.body_outline
+        if system.body_outline is not None
+        else [leg.hip[:2] for leg in system.legs],
+        float,
+    )
     if len(outline) > 2:
         outline = np.vstack([outline, outline[:1]])
     n = len(tr)
     pose = tr.pose[:, None, :]
-    body = se2.act(np.broadcast_to(pose, (n, len(outline), 3)), np.broadcast_to(outline, (n,) + outline.shape))
+    body = se2.act(
+        np.broadcast_to(pose, (n, len(outline), 3)), np.broadcast_to(outline, (n,) + outline.shape)
+    )
     hip_b = np.array([leg.hip[:2] for leg in system.legs], float)
-    hips = se2.act(np.broadcast_to(pose, (n, len(hip_b), 3)), np.broadcast_to(hip_b, (n,) + hip_b.shape))
+    hips = se2.act(
+        np.broadcast_to(pose, (n, len(hip_b), 3)), np.broadcast_to(hip_b, (n,) + hip_b.shape)
+    )
     c = tr.contact.astype(int)
     down = np.diff(np.vstack([np.zeros((1, c.shape[1]), int), c]), axis=0) == 1
     step, leg = np.nonzero(down)
@@ -621,7 +679,7 @@ def world_geometry(trajectory: Trajectory) -> WorldGeometry:
 
 
 def growing(points: np.ndarray, start: np.ndarray, n: int, max_points: int | None = None):
-    """A set that grows over ``n`` steps, as one flat array and per-step lengths (for ``send_columns``).
+    """A set growing over ``n`` steps, as one flat array and per-step lengths (``send_columns``).
 
     At step ``i`` the set holds every ``points[k]`` with ``start[k] <= i``, in order.
     With ``max_points``, only every ``stride``-th of them is kept (plus the newest),

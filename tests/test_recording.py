@@ -225,7 +225,9 @@ def test_truncated_recording_is_reported(recorded, tmp_path, cut):
 
 def test_recording_of_another_rerun_version_is_reported(recorded, tmp_path):
     data = bytearray(recorded["forward_trot"][1].read_bytes())
-    assert data[:4] == b"RRF2" and tuple(data[4:7]) == tuple(map(int, rr.__version__.split(".")[:3]))
+    assert data[:4] == b"RRF2" and tuple(data[4:7]) == tuple(
+        map(int, rr.__version__.split(".")[:3])
+    )
     data[5] -= 1  # minor version byte
     p = tmp_path / "old.rrd"
     p.write_bytes(bytes(data))
@@ -311,8 +313,22 @@ def test_cli_record_scenario_and_custom_gait(parser, capsys, tmp_path):
     assert str(p) in out and ("kB" in out or "MB" in out)
     recording.check_recording(p)
     target = tmp_path / "mine.rrd"
-    argv = ["record", "--gait", "trot", "--scale", "-1", "1", "--slide", "0", "0", "--cycles", "2",
-            "--smoke", "--out", str(target)]
+    argv = [
+        "record",
+        "--gait",
+        "trot",
+        "--scale",
+        "-1",
+        "1",
+        "--slide",
+        "0",
+        "0",
+        "--cycles",
+        "2",
+        "--smoke",
+        "--out",
+        str(target),
+    ]
     assert run(parser, argv) == 0
     b = read(target)
     x = scalars(b, "/plots/pose/x")[1][-1]
@@ -329,7 +345,9 @@ def test_cli_record_default_folder(parser, capsys, tmp_path, monkeypatch):
 def test_cli_record_bad_inputs_exit_1(parser, capsys, tmp_path):
     assert run(parser, ["record", "moonwalk", "--out", str(tmp_path)]) == 1
     assert "forward_trot" in capsys.readouterr().err
-    assert run(parser, ["record", "--gait", "trot", "--scale", "2", "1", "--out", str(tmp_path)]) == 1
+    assert (
+        run(parser, ["record", "--gait", "trot", "--scale", "2", "1", "--out", str(tmp_path)]) == 1
+    )
     assert "outside the allowed range" in capsys.readouterr().err
     assert run(parser, ["record"]) == 1
     assert list(tmp_path.iterdir()) == []

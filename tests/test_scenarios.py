@@ -67,7 +67,7 @@ def test_forward_trot_final_pose_is_the_fifth_power_of_the_cycle(smoke):
 def test_speed_control_speeds_up_without_turning(smoke):
     sc = smoke["speed_control"]
     tr = sc.trajectory
-    assert np.all(np.abs(tr.pose[::sc.params["n_per_cycle"], 2]) < 1e-9)  # at every cycle start
+    assert np.all(np.abs(tr.pose[:: sc.params["n_per_cycle"], 2]) < 1e-9)  # at every cycle start
     per_cycle = []
     for seg in range(3):
         y = tr.pose[tr.segment == seg, 1]
@@ -139,16 +139,20 @@ def test_world_footholds_stay_fixed_while_pinned(smoke):
             end = step
             while end + 1 < len(tr) and tr.contact[end + 1, k]:
                 end += 1
-            assert np.allclose(tr.feet[step:end + 1, k], pos, atol=1e-9)
+            assert np.allclose(tr.feet[step : end + 1, k], pos, atol=1e-9)
 
 
 def test_world_body_outline_is_centred_on_the_body_pose(smoke):
     tr = smoke["forward_trot"].trajectory
     w = scn.world_geometry(tr)
     assert np.allclose(w.body[:, :-1].mean(1), tr.pose[:, :2], atol=1e-12)
-    assert np.allclose(np.linalg.norm(w.hips - tr.pose[:, None, :2], axis=-1), np.sqrt(2), atol=1e-12)
+    assert np.allclose(
+        np.linalg.norm(w.hips - tr.pose[:, None, :2], axis=-1), np.sqrt(2), atol=1e-12
+    )
     b = w.bounds(margin=0.0)
-    assert np.all(b[:, 0] <= w.feet.reshape(-1, 2).min(0)) and np.all(b[:, 1] >= w.feet.reshape(-1, 2).max(0))
+    assert np.all(b[:, 0] <= w.feet.reshape(-1, 2).min(0)) and np.all(
+        b[:, 1] >= w.feet.reshape(-1, 2).max(0)
+    )
 
 
 def test_stance_paths_run_from_alpha_0_to_alpha_pi_on_one_level(smoke):
@@ -170,7 +174,7 @@ def test_growing_sets_grow_by_start_step_and_respect_the_cap():
     assert np.array_equal(flat[-20:], pts)
     flat, lengths = scn.growing(pts, np.arange(20), 20, max_points=5)
     assert lengths.max() <= 6
-    assert np.array_equal(flat[-1], pts[-1])   # the newest point is always kept
+    assert np.array_equal(flat[-1], pts[-1])  # the newest point is always kept
 
 
 def test_gait_time_is_one_second_per_cycle():

@@ -33,11 +33,21 @@ __all__ = ["trajectory_html", "animation_file", "frame_indices", "offline"]
 
 _FA_LINK = re.compile(r"<link[^>]*font-awesome[^>]*>", re.S)
 #: Button glyphs replacing matplotlib's font-awesome icons (which it loads from a CDN).
-_ICONS = {"fast-backward": "\\23EE", "step-backward": "\\23F4\\23F4", "play": "\\25B6",
-          "pause": "\\23F8", "step-forward": "\\23F5\\23F5", "fast-forward": "\\23ED",
-          "minus": "\\2212", "plus": "+"}
-_ICON_CSS = "<style>.fa{font-style:normal}" + "".join(
-    f'.fa-{k}:before{{content:"{v}"}}' for k, v in _ICONS.items()) + "</style>"
+_ICONS = {
+    "fast-backward": "\\23EE",
+    "step-backward": "\\23F4\\23F4",
+    "play": "\\25B6",
+    "pause": "\\23F8",
+    "step-forward": "\\23F5\\23F5",
+    "fast-forward": "\\23ED",
+    "minus": "\\2212",
+    "plus": "+",
+}
+_ICON_CSS = (
+    "<style>.fa{font-style:normal}"
+    + "".join(f'.fa-{k}:before{{content:"{v}"}}' for k, v in _ICONS.items())
+    + "</style>"
+)
 
 
 def frame_indices(n: int, frames: int) -> np.ndarray:
@@ -89,8 +99,15 @@ def _shape_axes(ax, stance, trajectory):
     return dot
 
 
-def trajectory_html(trajectory, stances=None, frames: int = 48, dpi: int = 50, interval: int = 80,
-                    title: str = "", size=(5.0, 4.0)) -> str:
+def trajectory_html(
+    trajectory,
+    stances=None,
+    frames: int = 48,
+    dpi: int = 50,
+    interval: int = 80,
+    title: str = "",
+    size=(5.0, 4.0),
+) -> str:
     """A looping HTML animation of ``trajectory``; returns the HTML snippet (a string).
 
     Parameters
@@ -153,8 +170,9 @@ def trajectory_html(trajectory, stances=None, frames: int = 48, dpi: int = 50, i
     old = matplotlib.rcParams["animation.embed_limit"]
     matplotlib.rcParams["animation.embed_limit"] = 50.0  # MB
     try:
-        html = anim.to_jshtml(fps=max(1, round(1000 / interval)), embed_frames=True,
-                              default_mode="loop")
+        html = anim.to_jshtml(
+            fps=max(1, round(1000 / interval)), embed_frames=True, default_mode="loop"
+        )
     finally:
         matplotlib.rcParams["animation.embed_limit"] = old
     return offline(html)
@@ -165,9 +183,11 @@ def animation_file(trajectory, path, stances=None, title: str = "", **kw) -> Pat
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     body = trajectory_html(trajectory, stances, title=title, **kw)
-    page = ("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">"
-            f"<title>{title or 'geogait animation'}</title></head>\n<body>\n"
-            f"{body}\n</body></html>\n")
+    page = (
+        '<!DOCTYPE html>\n<html><head><meta charset="utf-8">'
+        f"<title>{title or 'geogait animation'}</title></head>\n<body>\n"
+        f"{body}\n</body></html>\n"
+    )
     fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".html.part")
     with os.fdopen(fd, "w", encoding="utf-8") as f:
         f.write(page)
