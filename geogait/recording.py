@@ -121,7 +121,7 @@ def blueprint(stance_names, world_bounds, shape_limits) -> rrb.Blueprint:
     )
     shapes = [
         rrb.Spatial2DView(
-            name=f"Shape space {s} (alpha_{s[1]} right, alpha_{s[2]} up)",
+            name=f"{s}: alpha_{s[1]} right, alpha_{s[2]} up",
             origin="/",
             contents=f"+ /shape/{s}/**",
             visual_bounds=bounds(lim),
@@ -130,14 +130,16 @@ def blueprint(stance_names, world_bounds, shape_limits) -> rrb.Blueprint:
     ]
     plots = rrb.Vertical(
         rrb.TimeSeriesView(name="Body pose (x, y, theta)", origin="/plots/pose"),
-        rrb.TimeSeriesView(name="Gait phase and contact", origin="/plots/gait"),
+        rrb.TimeSeriesView(name="Gait phase tau mod 2 pi (rad)", origin="/plots/gait/phase"),
+        rrb.TimeSeriesView(name="Contact (1 = foot pinned)", origin="/plots/gait/contact"),
+        row_shares=[2, 1, 1],
     )
     left = rrb.Vertical(
         world, rrb.TextDocumentView(name="Scenario", origin="/description"), row_shares=[3, 1]
     )
     return rrb.Blueprint(
         rrb.Horizontal(left, rrb.Vertical(*shapes), plots, column_shares=[3, 2, 2]),
-        rrb.TimePanel(timeline="gait_time", play_state="paused", loop_mode="all"),
+        rrb.TimePanel(timeline="gait_time", play_state="playing", loop_mode="all"),
         collapse_panels=False,
     )
 
