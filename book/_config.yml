@@ -95,6 +95,10 @@ sphinx:
       - ["py:(class|obj|data|exc|func|meth|attr)", "(?!geogait\\.).*"]
     bibtex_reference_style: author_year
     bibtex_default_style: plain
+    # text/markdown outputs of notebook cells (IPython.display.Markdown) are parsed as
+    # MyST, so their tables and $math$ render like markdown cells (default: commonmark,
+    # which leaves both raw)
+    nb_render_markdown_format: myst
     html_show_sourcelink: false
     html_context:
       # without it pydata-sphinx-theme logs "Got invalid theme mode" as a console error
