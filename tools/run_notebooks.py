@@ -44,8 +44,9 @@ Chapter notebooks are the files ``book/NN_name.ipynb`` (two digits, underscore, 
   notebook must not print absolute paths of the machine into its outputs if avoidable.
 * Limits: each cell has ``--cell-timeout`` seconds (papermill ``--execution-timeout``),
   each notebook ``--notebook-timeout`` seconds of wall time; at most ``--jobs`` (default 2)
-  notebooks run at a time. A failure names the notebook, the failing cell (its index in
-  the source notebook and its first line) and the exception; the full log is in
+  notebooks run at a time. A failure names the notebook, the failing cell (its position
+  ``k/n`` in the source notebook, counted from 1 with markdown cells, its ``[In N]`` and its
+  first line) and the exception; the full log is in
   ``<build>/logs/NN_name.log`` and the partially executed notebook stays in place.
 
 Staleness (``--if-stale``, also used by tools/build_book.py)
@@ -242,7 +243,10 @@ def describe_failure(source: Path, executed: Path, timed_out: bool) -> str:
 
     def where(index: int, cell: dict) -> str:
         cid = cell.get("id")
-        pos = f"cell {source_ids.index(cid)}" if cid in source_ids else f"executed cell {index}"
+        if cid in source_ids:  # position in the source notebook, from 1, markdown included
+            pos = f"cell {source_ids.index(cid) + 1}/{len(source_ids)}"
+        else:
+            pos = f"executed cell {index + 1}"
         count = cell.get("execution_count")
         label = f" [In {count}]" if count is not None else ""
         return f"{pos}{label} `{_first_line(cell)}`"
@@ -342,19 +346,21 @@ def run_one(source: Path, build_dir: Path, smoke: bool, cell_timeout: float,
             _kill_tree(proc.pid)
             rc = proc.wait()
     seconds = time.monotonic() - start
-    if rc == 0:
+    if rc == 0 and not timed_out:
         return Result(source.stem, True, seconds)
     what = (f"exceeded the {notebook_timeout:.0f} s wall-time limit" if timed_out
             else f"failed (papermill exit {rc})")
     detail = describe_failure(source, executed, timed_out)
+    if " raised KeyboardInterrupt" in detail:  # how nbclient stops a cell that ran too long
+        detail = detail.replace(" raised KeyboardInterrupt", " was interrupted (most likely the "
+                                f"{cell_timeout:.0f} s per-cell limit, --cell-timeout)", 1)
     if detail.startswith("no failing cell") or detail.startswith("no executed notebook"):
         lines = [ln.strip() for ln in log_path.read_text(encoding="utf-8", errors="replace")
                  .splitlines() if ln.strip()]
         if lines:
             detail += f"; last log line: {_ANSI.sub('', lines[-1])[:300]}"
-    rel_log = os.path.relpath(log_path)
     return Result(source.stem, False, seconds,
-                  f"notebook {source.name} {what}: {detail}\n    log: {rel_log}")
+                  f"notebook {source.name} {what}: {detail}\n    log: {log_path}")
 
 
 def select(notebooks: list[Path], names: list[str]) -> list[Path]:
