@@ -90,11 +90,19 @@ def notebook_numbers(notebook_run) -> dict[str, dict]:
 
 
 def chapter(notebook_numbers: dict[str, dict], name: str) -> dict:
-    """Numbers of chapter ``name``; skips the test if that notebook does not exist yet."""
+    """Numbers of chapter ``name``; skips the test if that notebook does not exist yet.
+
+    A file in the ``geogait.booktools.write_numbers`` layout
+    (``{"chapter": ..., "geogait_version": ..., "numbers": {...}}``) gives its inner
+    ``"numbers"`` mapping; any other JSON object is returned as it is.
+    """
     if name not in NAMES:
         pytest.skip(f"book/{name}.ipynb does not exist yet")
     assert name in notebook_numbers, f"{name}: numbers/{name}.json was not written"
-    return notebook_numbers[name]
+    doc = notebook_numbers[name]
+    if "chapter" in doc and isinstance(doc.get("numbers"), dict):
+        return doc["numbers"]
+    return doc
 
 
 def _params(names):
