@@ -40,7 +40,9 @@ __all__ = [
     "DATA_DIR",
 ]
 
-#: The repository's data folder (``data/gaits.json`` lives there).
+#: The repository's data folder, ``<repo>/data`` (``data/gaits.json`` lives there).
+#:
+#: :meta hide-value:
 DATA_DIR = Path(__file__).resolve().parent.parent / "data"
 GAITS_SCHEMA, GAITS_VERSION = "geogait.gaits", 1
 

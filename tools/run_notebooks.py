@@ -312,6 +312,25 @@ def _remove_previous_outputs(source: Path, build_dir: Path) -> None:
     (build_dir / "numbers" / f"{source.stem}.json").unlink(missing_ok=True)
 
 
+def hide_injected_parameters(executed: Path) -> None:
+    """Tag papermill's injected-parameters cell ``remove-cell`` so the book does not show it.
+
+    That cell holds the machine's absolute ``out_dir``; the book shows the notebook's own
+    ``parameters`` cell instead. The executed notebook is rewritten atomically.
+    """
+    nb = _load(executed)
+    changed = False
+    for cell in nb.get("cells", []):
+        tags = cell.setdefault("metadata", {}).setdefault("tags", [])
+        if "injected-parameters" in tags and "remove-cell" not in tags:
+            tags.append("remove-cell")
+            changed = True
+    if changed:
+        tmp = executed.with_suffix(".ipynb.part")
+        tmp.write_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+        os.replace(tmp, executed)
+
+
 def run_one(source: Path, build_dir: Path, smoke: bool, cell_timeout: float,
             notebook_timeout: float, kernel: str) -> Result:
     """Execute one notebook with papermill in a subprocess under a wall-time limit."""
@@ -347,6 +366,7 @@ def run_one(source: Path, build_dir: Path, smoke: bool, cell_timeout: float,
             rc = proc.wait()
     seconds = time.monotonic() - start
     if rc == 0 and not timed_out:
+        hide_injected_parameters(executed)
         return Result(source.stem, True, seconds)
     what = (f"exceeded the {notebook_timeout:.0f} s wall-time limit" if timed_out
             else f"failed (papermill exit {rc})")
