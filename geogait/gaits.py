@@ -273,6 +273,18 @@ class Subgait:
         """Contact state at ``tau``: True on ``[0, pi)``, False on ``[pi, 2 pi)``."""
         return np.mod(np.asarray(tau, float), 2 * np.pi) < np.pi
 
+    def stance_velocity(self, tau) -> np.ndarray:
+        """Body velocity per unit gait phase during the stance, body frame, shape ``(..., 3)``.
+
+        The panel along the stance path times the signed path speed:
+        ``dz(alpha(tau)) * path_length / pi`` for ``tau`` in ``[0, pi]``.  Integrating its
+        theta row over the stance gives the subgait's rotation exactly (rotations commute);
+        the translation rows are body-frame rates and integrate to the displacement only
+        when the body does not turn during the stance.
+        """
+        tau = np.asarray(tau, dtype=float)
+        return self.stance.panel(self.shape(np.clip(tau, 0.0, np.pi))) * (self.path_length / np.pi)
+
     def stance_pose(self, tau) -> np.ndarray:
         """Body displacement from the cycle start at phase ``tau (...)``, shape ``(..., 3)``."""
         tau = np.mod(np.asarray(tau, float), 2 * np.pi)
@@ -346,6 +358,36 @@ class TwoBeatGait:
     def sum_approximation(self) -> np.ndarray:
         """The paper's eq. 14 reading ``z_a + z_b`` (exact only without rotation), shape ``(3,)``."""
         return self.subgait_displacements().sum(0)
+
+    def two_beat_panel(self, tau):
+        r"""The two-beat stratified panel of eq. 15 over the first half cycle.
+
+        At phase ``tau`` in ``[0, pi]`` the first pair stands at ``alpha_a(tau)`` while the
+        second pair's legs swing back and sit at ``alpha_b(pi - tau)`` of their own stance
+        path (the mirrored phase, the paper's ":math:`-\tau`").  The panel is the sum of the
+        two subpanels there.
+
+        Parameters
+        ----------
+        tau : array, shape (n,)
+
+        Returns
+        -------
+        dz_a, dz_b, dz : arrays, shape (n, 3)
+            Subpanels of the first and second pair and their sum.
+        alpha_a, alpha_b : arrays, shape (n, 2)
+            Where the panels are evaluated.
+
+        >>> g = TwoBeatGait("trot")
+        >>> dza, dzb, dz, aa, ab = g.two_beat_panel(np.linspace(0, np.pi, 5))
+        >>> bool(np.allclose(dz, dza + dzb)) and dz.shape
+        (5, 3)
+        """
+        tau = np.clip(np.asarray(tau, dtype=float), 0.0, np.pi)
+        sa, sb = self.subgaits
+        aa, ab = sa.shape(tau), sb.shape(np.pi - tau)
+        dza, dzb = sa.stance.panel(aa), sb.stance.panel(ab)
+        return dza, dzb, dza + dzb, aa, ab
 
     def turning_radius(self) -> float:
         """Signed turning radius of the per-cycle displacement (eq. 16)."""

@@ -452,3 +452,34 @@ def test_errors_share_the_geogait_base_class():
 def test_trajectory_rejects_zero_cycles(trot):
     with pytest.raises(gg.InputRangeError):
         trot.trajectory(cycles=0)
+
+
+# --- two-beat panel and stance velocity -------------------------------------------------
+
+
+def test_two_beat_panel_is_evaluated_where_the_legs_actually_are():
+    """eq. 15's second term sits at the swing position of the second pair's legs."""
+    g = gg.TwoBeatGait("trot")
+    tr = g.trajectory(1, 40)
+    m = tr.tau < np.pi
+    _, _, _, aa, ab = g.two_beat_panel(tr.tau[m])
+    np.testing.assert_allclose(aa, tr.alpha[m][:, [0, 2]], atol=1e-12)
+    np.testing.assert_allclose(ab, tr.alpha[m][:, [1, 3]], atol=1e-12)
+
+
+def test_two_beat_panel_of_the_forward_trot_has_no_lateral_component():
+    """Mirror symmetry of S13 and S24: the x-subpanels cancel along the symmetric trot."""
+    g = gg.TwoBeatGait("trot")
+    dza, dzb, dz, _, _ = g.two_beat_panel(np.linspace(0, np.pi, 51))
+    assert np.max(np.abs(dza[:, 0])) > 0.1
+    assert np.max(np.abs(dz[:, 0])) < 1e-10
+
+
+def test_stance_velocity_integrates_to_the_subgait_rotation():
+    """Rotations commute, so the theta rate integrates exactly to the subgait's rotation."""
+    sg = gg.TwoBeatGait("trot", u1=(1, 1), u2=(0.7, -0.3)).subgaits[0]
+    x, w = np.polynomial.legendre.leggauss(40)
+    tau = (x + 1) * np.pi / 2
+    theta = float((sg.stance_velocity(tau)[:, 2] * w).sum() * np.pi / 2)
+    assert abs(sg.displacement()[2]) > 0.05
+    assert theta == pytest.approx(sg.displacement()[2], abs=1e-10)
