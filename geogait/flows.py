@@ -33,6 +33,7 @@ __all__ = ["flow", "LevelCurve", "integrate_stance", "reference_point", "project
 
 RTOL = 1e-12
 ATOL = 1e-12
+_MAX_STEP = 0.02  # step cap on separatrices, so that the solver cannot jump a saddle
 _SING_EVENT = 1e-6  # |grad F| at which a flow is declared to run into a singular shape
 
 
@@ -52,6 +53,29 @@ def _sing_event(stance):
 
     ev.terminal = True
     return ev
+
+
+def _saddle_events(stance, F0: float, sign: float = 1.0, n_state: int = 2):
+    """Terminal events at the saddles of ``F`` that lie on the level ``F0``.
+
+    A level curve can run into a saddle only when its level equals the saddle's ``F``
+    (a separatrix).  There the field flips direction, and an adaptive solver can step
+    over the saddle, where the ``|grad F|`` threshold event never fires.  The function
+    ``(alpha - S) . sign * DeltaAlpha_F(alpha)`` instead changes sign exactly at the
+    saddle ``S``.  Returns ``(events, saddles)``; both empty off separatrices.
+    """
+    tol = 1e-9 * max(1.0, abs(F0))
+    saddles = [c.alpha for c in stance.critical_points_cached()
+               if c.kind == "saddle" and abs(c.F - F0) < tol]
+    events = []
+    for S in saddles:
+        def ev(_s, y, S=S):
+            u = stance.flow_field_scalar(y[:2])
+            return float(se2.wrap(y[:2] - S) @ (sign * u)) if np.all(np.isfinite(u)) else 0.0
+
+        ev.terminal, ev.direction = True, 1.0
+        events.append(ev)
+    return events, saddles
 
 
 def _raise_singular(stance, alpha0, y):
@@ -104,6 +128,7 @@ def flow(stance, alpha0, t, project: bool = True) -> np.ndarray:
         if not np.any(sel):
             continue
         T = float(np.max(np.abs(ts[sel])))
+        saddle_events, saddles = _saddle_events(stance, F0, sign)
         sol = solve_ivp(
             lambda _s, y: sign * stance.flow_field_scalar(y),
             (0.0, T),
@@ -112,10 +137,12 @@ def flow(stance, alpha0, t, project: bool = True) -> np.ndarray:
             rtol=RTOL,
             atol=ATOL,
             dense_output=True,
-            events=_sing_event(stance),
+            events=[_sing_event(stance)] + saddle_events,
+            max_step=_MAX_STEP if saddles else np.inf,
         )
         if sol.status == 1:
-            _raise_singular(stance, a0, sol.y_events[0][0])
+            hit = next(k for k, te in enumerate(sol.t_events) if te.size)
+            _raise_singular(stance, a0, sol.y_events[hit][0])
         out[sel] = sol.sol(np.abs(ts[sel])).T
     out[ts == 0] = a0
     if project:
@@ -126,10 +153,17 @@ def flow(stance, alpha0, t, project: bool = True) -> np.ndarray:
 class LevelCurve:
     """The level curve of ``F`` through a shape, parametrised by signed arc length.
 
-    Solved once (DOP853, ``rtol = atol = 1e-12``) around one full period; evaluating
-    it at any number of arc lengths is then vectorised, and each point is projected
-    back onto the level set.  ``curve(0) == alpha0``, and ``curve(s)`` equals
-    ``flow(stance, alpha0, s)`` to about ``1e-11``.
+    Solved once (DOP853, ``rtol = atol = 1e-12``); evaluating it at any number of arc
+    lengths is then vectorised, and each point is projected back onto the level set.
+    ``curve(0) == alpha0``, and ``curve(s)`` equals ``flow(stance, alpha0, s)`` to about
+    ``1e-11``.
+
+    Most level curves are closed, with a period.  A level set through a saddle of ``F``
+    (a separatrix) is instead cut into open arcs that end at singular shapes; the curve
+    is then the arc through ``alpha0``, defined on ``ends = (s_minus, s_plus)``; the flow
+    stops where ``|grad F| = 1e-6``, within about ``1e-6`` of each singular shape.  The pace
+    pairs' zero contour of the theta-panel is such an arc (the diagonal, a parallelogram
+    linkage).
 
     Parameters
     ----------
@@ -138,19 +172,26 @@ class LevelCurve:
 
     Attributes
     ----------
+    closed : bool
+        Whether the curve closes.
     period : float
-        Arc length of the closed curve.
+        Arc length of the closed curve (``inf`` for an open arc).
+    ends : (float, float)
+        Arc lengths of the singular ends of an open arc (``(-inf, inf)`` if closed).
     F0 : float
         The level.
     window : (float, float)
         The arc-length interval ``(s_lo, s_hi)`` around 0 on which the curve stays
-        inside the swing window (``(-inf, inf)`` if it never leaves; ``(0, 0)`` if
-        ``alpha0`` is outside).
+        inside the swing window and away from singular ends (``(-inf, inf)`` if a closed
+        curve never leaves the window; ``(0, 0)`` if ``alpha0`` is outside).
 
     >>> import geogait as gg
     >>> c = gg.four_bar().stance(1, 2).level_set([0.5, 0.5])
     >>> bool(np.allclose(c(c.period), [0.5, 0.5], atol=1e-10))
     True
+    >>> arc = gg.rigid_quadruped().stance(2, 3).level_set([0.0, 0.0])  # pace: the diagonal
+    >>> arc.closed, [round(e, 6) for e in arc.ends]
+    (False, [-2.221441, 2.221441])
     """
 
     def __init__(self, stance, alpha0):
@@ -159,57 +200,94 @@ class LevelCurve:
             raise ValueError("LevelCurve needs one start shape, shaped (2,)")
         tau0 = stance.flow_field(a0)  # raises at a singular start
         self.stance, self.alpha0, self.F0 = stance, a0.copy(), float(stance.F(a0))
+        fwd, s_plus, period = self._solve(+1.0, tau0)
+        if period is not None:
+            self.closed, self.period, self.ends = True, period, (-np.inf, np.inf)
+            self._branches = {+1.0: (fwd, self._bounds_of(fwd))}
+            end = self._raw(np.array([period]))[0]
+            # over one period the curve advances by `shift` (0 unless it wraps the torus)
+            self._shift = np.round((end - a0) / (2 * np.pi)) * 2 * np.pi
+        else:
+            bwd, s_minus, _ = self._solve(-1.0, tau0)
+            self.closed, self.period, self.ends = False, np.inf, (-s_minus, s_plus)
+            self._branches = {+1.0: (fwd, self._bounds_of(fwd)), -1.0: (bwd, self._bounds_of(bwd))}
+            self._shift = np.zeros(2)
+        self.window = self._window()
+
+    def _solve(self, sign, tau0):
+        """Integrate along ``sign * DeltaAlpha_F`` until the curve closes or meets a singular shape.
+
+        Returns the dense segments, the arc length reached at a singular end (or None),
+        and the period (or None).
+        """
+        st, a0 = self.stance, self.alpha0
 
         def closure(_s, y):
-            return se2.wrap(y[:2] - a0) @ tau0
+            return sign * (se2.wrap(y[:2] - a0) @ tau0)
 
         closure.direction = 1.0
-        sing = _sing_event(stance)
-        rhs = lambda _s, y: stance.flow_field_scalar(y)  # noqa: E731
-        y, s0, segments, period = a0.copy(), 0.0, [], None
-        while period is None:
-            if s0 > 400:
-                raise SingularShapeError(
-                    f"the level curve of {stance.name} through {a0} did not close within arc "
-                    "length 400; it is probably a separatrix through a saddle of F."
-                )
+        rhs = lambda _s, y: sign * st.flow_field_scalar(y)  # noqa: E731
+        saddle_events, saddles = _saddle_events(st, self.F0, sign)
+        y, s0, segments = a0.copy(), 0.0, []
+        while s0 <= 400:
             sol = solve_ivp(rhs, (s0, s0 + 20.0), y, method="DOP853", rtol=RTOL, atol=ATOL,
-                            dense_output=True, events=[closure, sing])
-            if sol.status == 1 and sol.t_events[1].size:
-                _raise_singular(stance, a0, sol.y_events[1][0])
+                            dense_output=True, events=[closure, _sing_event(st)] + saddle_events,
+                            max_step=_MAX_STEP if saddles else np.inf)
             segments.append(sol.sol)
             for te, ye in zip(sol.t_events[0], sol.y_events[0]):
                 if te > 1e-6 and np.linalg.norm(se2.wrap(ye[:2] - a0)) < 1e-3:
-                    period = float(te)
-                    break
+                    return segments, None, float(te)
+            if sol.status == 1:
+                return segments, float(sol.t[-1]), None
             y, s0 = sol.y[:, -1], sol.t[-1]
-        self.period = period
-        self._segments = segments
-        self._bounds = np.array([seg.t_min for seg in segments[1:]])
-        # the lift: over one period the curve advances by `shift` (0 unless it wraps the torus)
-        end = self._raw(np.array([period]))[0]
-        self._shift = np.round((end - a0) / (2 * np.pi)) * 2 * np.pi
-        self.window = self._window()
+        raise SingularShapeError(
+            f"the level curve of {st.name} through {a0} neither closed nor met a singular "
+            "shape within arc length 400; choose another shape."
+        )
+
+    @staticmethod
+    def _bounds_of(segments):
+        return np.array([seg.t_min for seg in segments[1:]])
 
     def _raw(self, s):
-        k = np.searchsorted(self._bounds, s, side="right")
         out = np.empty(s.shape + (2,))
-        for idx in np.unique(k):
-            m = k == idx
-            out[m] = self._segments[idx](s[m]).T
+        for sign, (segments, bounds) in self._branches.items():
+            m = (s >= 0) if sign > 0 else (s < 0)
+            if not np.any(m):
+                continue
+            u = s[m] * sign
+            k = np.searchsorted(bounds, u, side="right")
+            part = np.empty(u.shape + (2,))
+            for idx in np.unique(k):
+                mm = k == idx
+                part[mm] = segments[idx](u[mm]).T
+            out[m] = part
         return out
 
     def __call__(self, s) -> np.ndarray:
         """Points at signed arc lengths ``s (...)`` from ``alpha0``: shape ``(..., 2)``."""
         s = finite(s, "s")
-        n = np.floor(s / self.period)
-        r = s - n * self.period
-        pts = self._raw(r) + n[..., None] * self._shift
+        if self.closed:
+            n = np.floor(s / self.period)
+            r = s - n * self.period
+            pts = self._raw(r) + n[..., None] * self._shift
+        else:
+            lo, hi = self.ends
+            if np.any((s < lo) | (s > hi)):
+                bad = s[(s < lo) | (s > hi)].flat[0]
+                raise SingularShapeError(
+                    f"arc length {bad:.6g} runs past a singular end of the level arc of "
+                    f"{self.stance.name} through {np.array2string(self.alpha0, precision=6)}, "
+                    f"which is defined on [{lo:.6g}, {hi:.6g}]; shorten the path."
+                )
+            pts = self._raw(np.asarray(s, float))
         return project_to_level(self.stance, pts, self.F0)
 
     def points(self, n: int = 400) -> np.ndarray:
-        """``n + 1`` points around one period (closed polyline), shape ``(n + 1, 2)``."""
-        return self(np.linspace(0.0, self.period, n + 1))
+        """``n + 1`` points around one period (closed polyline) or along the open arc, ``(n + 1, 2)``."""
+        if self.closed:
+            return self(np.linspace(0.0, self.period, n + 1))
+        return self(np.linspace(self.ends[0], self.ends[1], n + 1))
 
     def _window(self):
         st = self.stance
@@ -221,16 +299,23 @@ class LevelCurve:
             a = self(np.atleast_1d(s))
             return np.min(np.concatenate([a - lim[:, 0], lim[:, 1] - a], -1), -1)
 
-        s = np.linspace(0.0, self.period, 4001)
-        m = margin(s)
-        out = np.nonzero(m < 0)[0]
-        if out.size == 0:
-            return (-np.inf, np.inf)
-        i_hi, i_lo = out[0], out[-1]
         f = lambda x: float(margin(x)[0])  # noqa: E731
-        s_hi = brentq(f, s[i_hi - 1], s[i_hi], xtol=1e-14)
-        s_lo = brentq(f, s[i_lo], s[i_lo + 1], xtol=1e-14) - self.period
-        return (s_lo, s_hi)
+        if self.closed:
+            s = np.linspace(0.0, self.period, 4001)
+            m = margin(s)
+            out = np.nonzero(m < 0)[0]
+            if out.size == 0:
+                return (-np.inf, np.inf)
+            i_hi, i_lo = out[0], out[-1]
+            s_hi = brentq(f, s[i_hi - 1], s[i_hi], xtol=1e-14)
+            s_lo = brentq(f, s[i_lo], s[i_lo + 1], xtol=1e-14) - self.period
+            return (s_lo, s_hi)
+        bounds = []
+        for end in self.ends:
+            s = np.linspace(0.0, end, 2001)
+            out = np.nonzero(margin(s) < 0)[0]
+            bounds.append(end if out.size == 0 else brentq(f, s[out[0] - 1], s[out[0]], xtol=1e-14))
+        return tuple(bounds)
 
     def check_arc(self, s_a, s_b, what: str = "stance") -> None:
         """Raise :class:`~geogait.errors.SwingLimitError` unless the arc ``[s_a, s_b]`` stays in the window."""
@@ -243,8 +328,9 @@ class LevelCurve:
             raise SwingLimitError(
                 f"the {what} path of {self.stance.name} over arc lengths [{min(sa, sb):.6g}, "
                 f"{max(sa, sb):.6g}] from {np.array2string(self.alpha0, precision=6)} leaves the "
-                f"swing limits; on this level set the path must stay within [{lo:.6g}, {hi:.6g}]. "
-                "Reduce the path lengths, the scaling or the sliding input."
+                f"swing limits (or reaches a singular shape); on this level set the path must "
+                f"stay within [{lo:.6g}, {hi:.6g}]. Reduce the path lengths, the scaling or the "
+                "sliding input."
             )
 
 
@@ -309,11 +395,14 @@ def integrate_stance(stance, alpha0, t, g0=None, n_eval: int | None = None, chec
     events = [_sing_event(stance)] + ([leave] if check_window else [])
     T = abs(t)
     s_eval = np.linspace(0.0, T, n_eval) if n_eval else None
+    saddle_events, saddles = _saddle_events(stance, float(stance.F(a0)), sign)
+    events = events + saddle_events
     sol = solve_ivp(rhs, (0.0, T), np.r_[a0, g0], method="DOP853", rtol=RTOL, atol=ATOL,
-                    t_eval=s_eval, events=events)
+                    t_eval=s_eval, events=events, max_step=_MAX_STEP if saddles else np.inf)
     if sol.status == 1:
-        if sol.t_events[0].size:
-            _raise_singular(stance, a0, sol.y_events[0][0])
+        for k in [0] + list(range(len(events) - len(saddle_events), len(events))):
+            if sol.t_events[k].size:
+                _raise_singular(stance, a0, sol.y_events[k][0])
         raise SwingLimitError(
             f"the stance of {stance.name} from {np.array2string(a0, precision=6)} over arc length "
             f"{t:.6g} leaves the swing limits at arc length {sol.t_events[1][0]:.6g}; use a "

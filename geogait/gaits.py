@@ -68,15 +68,16 @@ T0 = (0.8, 0.8)
 #: * bound: the origin is the singular maximum of F, so the finder starts at
 #:   ``(-0.5, -0.5)`` for S12 and at its mirror image ``(0.5, 0.5)`` for S34, so that
 #:   ``u1 = (1, 1)`` bounds forward (our choice).
-#: * pace: inside the swing window the theta-panel of S23 and S14 vanishes only on the
-#:   diagonal ``alpha_i = alpha_j``, which is the degenerate level ``F = 4`` (a
-#:   parallelogram linkage) through two saddles; no subgait can sit there.  We use
-#:   mirror-paired shapes on the anti-diagonal, ``(-0.3, 0.3)`` and ``(0.3, -0.3)``: each
-#:   subgait rotates, and the rotations cancel between them (our choice).
+#: * pace: inside the swing window the theta-panel of S23 and S14 vanishes on the
+#:   diagonal ``alpha_i = alpha_j`` (parallel legs: a parallelogram linkage, which only
+#:   translates).  That diagonal is the level ``F = 4`` through two saddles at the window's
+#:   corners, an open arc of length ``pi * sqrt(2)``; the finder returns the origin on it.
+#:   Each pace subgait then translates without turning, and ``u1 = (1, 1)`` paces
+#:   *backward* (``u1 = (-1, -1)`` forward).
 REFERENCE_NEAR = {
     "trot": (("zero_theta", (0.0, 0.0)), ("zero_theta", (0.0, 0.0))),
     "bound": (("zero_theta", (-0.5, -0.5)), ("zero_theta", (0.5, 0.5))),
-    "pace": (("fixed", (-0.3, 0.3)), ("fixed", (0.3, -0.3))),
+    "pace": (("zero_theta", (0.0, 0.0)), ("zero_theta", (0.0, 0.0))),
 }
 
 

@@ -365,6 +365,12 @@ class StancePair:
             out.append(CriticalPoint(p, float(self.F(p)), kind, bool(self.in_window(p))))
         return sorted(out, key=lambda c: (c.F, tuple(c.alpha)))
 
+    def critical_points_cached(self) -> list:
+        """:meth:`critical_points` with the default settings, computed once per stance pair."""
+        if getattr(self, "_critical", None) is None:
+            self._critical = self.critical_points()
+        return self._critical
+
     def _coincident_feet(self):
         """Shapes with ``p_i = p_j`` exactly: the intersections of the two feet's circles."""
         (li, lj) = self.legs

@@ -240,9 +240,27 @@ def test_flow_on_a_separatrix_runs_into_a_saddle(t):
         integrate_stance(s, [0.3, 0.3], t, check_window=False)
 
 
-def test_level_curve_on_a_separatrix_raises():
+def test_level_curve_on_a_separatrix_is_an_open_arc_between_the_saddles():
+    """S23's level F = 4 through (0.3, 0.3) is the diagonal alpha_2 = alpha_3 (parallel legs),
+    which runs into the saddles at (-pi/2, -pi/2) and (pi/2, pi/2): an open arc whose ends are
+    those saddles, at arc lengths -+(pi/2 + 0.3) * sqrt(2) from the start (derived by hand).
+    The flow stops where |grad F| = 1e-6, about 2.5e-7 short of each saddle."""
+    s = QUAD.stance(2, 3)
+    c = LevelCurve(s, [0.3, 0.3])
+    assert not c.closed and c.period == np.inf
+    lo, hi = c.ends
+    assert lo == pytest.approx(-(PI / 2 + 0.3) * np.sqrt(2), abs=1e-6)
+    assert hi == pytest.approx((PI / 2 - 0.3) * np.sqrt(2), abs=1e-6)
+    sv = np.linspace(lo + 1e-3, hi - 1e-3, 11)
+    pts = c(sv)
+    np.testing.assert_allclose(pts[:, 0], pts[:, 1], atol=1e-12)  # stays on the diagonal
+    np.testing.assert_allclose(pts, s.flow([0.3, 0.3], sv), atol=1e-10)
+    with pytest.raises(gg.SingularShapeError, match="singular end"):
+        c(hi + 0.1)
+    with pytest.raises(gg.SingularShapeError):  # the flow itself stops at the saddle
+        s.flow([0.3, 0.3], hi + 0.1)
     with pytest.raises(gg.SingularShapeError):
-        LevelCurve(QUAD.stance(2, 3), [0.3, 0.3])
+        integrate_stance(s, [0.3, 0.3], hi + 0.1, check_window=False)
 
 
 def test_long_stance_leaving_the_swing_limits_raises():

@@ -375,11 +375,20 @@ def test_bound_x_mirror_maps_gait_to_reversed_inputs_about_mirrored_references(r
         np.testing.assert_allclose(zm, z * X_MIRROR, atol=1e-11)
 
 
-def test_pace_subgaits_rotate_and_forward_inputs_cancel_rotation():
-    gait = gg.TwoBeatGait("pace", u1=(1.0, 1.0))
-    za, zb = gait.subgait_displacements()
-    assert abs(za[2]) > 0.05 and abs(zb[2]) > 0.05
-    assert abs(gait.net_displacement()[2]) < TOL
+def test_pace_reference_is_the_origin_on_the_parallelogram_diagonal():
+    """The theta-panel of S23/S14 vanishes on alpha_i = alpha_j; the finder returns the origin."""
+    for sg in gg.TwoBeatGait("pace").subgaits:
+        np.testing.assert_allclose(sg.alpha_star, 0.0, atol=1e-12)
+        assert not sg.curve.closed
+
+
+def test_pace_subgaits_never_rotate_and_translate_along_y(rng):
+    """Parallel equal legs form a parallelogram: the body translates, whatever the inputs."""
+    u = rng.uniform(-1, 1, size=(20, 4))
+    z, za, zb = gg.net_displacements("pace", u[:, 0], u[:, 1], u[:, 2], u[:, 3])
+    assert np.max(np.abs(za[:, 2])) < TOL and np.max(np.abs(zb[:, 2])) < TOL
+    back = gg.TwoBeatGait("pace", u1=(1.0, 1.0)).net_displacement()
+    assert back[1] < -1.0 and abs(back[0]) < TOL and abs(back[2]) < TOL
 
 
 def test_pace_s14_subgait_is_x_mirror_of_s23_for_same_inputs(rng):
