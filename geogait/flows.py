@@ -460,7 +460,8 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
     if abs(stance.panel(start)[2]) < 1e-14:
         return start
     curve = LevelCurve(stance, start)
-    s = np.linspace(0.0, curve.period, 2001)
+    s = (np.linspace(0.0, curve.period, 2001) if curve.closed
+         else np.linspace(curve.ends[0], curve.ends[1], 2001))
     th = stance.panel(curve(s))[:, 2]
     roots = []
     for k in np.nonzero(np.sign(th[:-1]) * np.sign(th[1:]) <= 0)[0]:

@@ -302,3 +302,11 @@ def test_flows_reject_non_finite_arc_length(t):
 def test_reference_point_unreachable_level_raises():
     with pytest.raises(gg.LevelSetError, match="30"):
         QUAD.stance(1, 3).reference_point(F_level=30.0)
+
+
+def test_reference_point_on_an_open_arc_is_found_along_the_arc():
+    """On S23's diagonal arc the whole arc is the theta-panel's zero set; from (0.3, 0.3) the
+    finder returns a point of the diagonal with theta-panel 0."""
+    s = QUAD.stance(2, 3)
+    a = s.reference_point(near=(0.3, 0.3))
+    assert abs(a[0] - a[1]) < 1e-10 and abs(s.panel(a)[2]) < 1e-10
