@@ -1,4 +1,8 @@
-"""Small helpers the book's notebooks share (no math, no plotting).
+"""Small helpers the book's notebooks share (no math).
+
+:func:`write_numbers` records what a chapter reports; :class:`FigurePublisher` saves,
+glues and closes its figures.  Importing this module imports neither matplotlib nor
+myst-nb (the publisher imports them when it is called).
 
 >>> import tempfile, json, pathlib
 >>> d = tempfile.mkdtemp()
@@ -16,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["write_numbers", "read_numbers"]
+__all__ = ["write_numbers", "read_numbers", "FigurePublisher"]
 
 
 def _plain(v):
@@ -55,3 +59,82 @@ def write_numbers(out_dir, chapter: str, numbers: dict) -> Path:
 def read_numbers(out_dir, chapter: str) -> dict:
     """Read back what :func:`write_numbers` wrote (the ``numbers`` mapping)."""
     return json.loads((Path(out_dir) / "numbers" / f"{chapter}.json").read_text())["numbers"]
+
+
+class FigurePublisher:
+    """Save a chapter's figures, glue them for the book and close them.
+
+    ``publish = FigurePublisher(out_dir, "04_")`` then ``publish(fig, name, key)`` for each
+    figure:
+
+    1. if the figure has a layout engine (constrained or tight layout), lays it out once
+       and freezes it, so that the PNG, the SVG and the book show the same layout;
+    2. writes ``<out_dir>/figures/<prefix><name>.<fmt>`` for each format with
+       :func:`geogait.plotting.save_figure` (``bbox_inches="tight"``);
+    3. appends ``prefix + name`` to :attr:`names` (the chapter's ``figures`` number);
+    4. glues the saved PNG under ``key`` as an ``IPython.display.Image`` for a
+       ``{glue:figure}`` directive (the same pixels as the file; no second render);
+    5. closes the figure.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The build folder; figures go to ``<out_dir>/figures/``.
+    prefix : str
+        Put in front of every name, the chapter's ``"NN_"`` (the runner's contract:
+        ``figures/NN_*.png``).
+    formats : sequence of str
+        File formats; must contain ``"png"`` when gluing.
+    dpi : int
+        Resolution of the raster formats.
+    glue : bool
+        Glue each figure with :func:`myst_nb.glue` (needs myst-nb, inside a notebook).
+        ``False`` only saves and closes.
+
+    Attributes
+    ----------
+    names : list of str
+        The saved names, in order.
+
+    >>> import tempfile, matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> publish = FigurePublisher(tempfile.mkdtemp(), "00_", formats=("png",), dpi=30, glue=False)
+    >>> fig, ax = plt.subplots(layout="constrained")
+    >>> _ = ax.plot([0, 1], [1, 0])
+    >>> [p.name for p in publish(fig, "demo", "fig-demo")]
+    ['00_demo.png']
+    >>> publish.names, plt.fignum_exists(fig.number)
+    (['00_demo'], False)
+    """
+
+    def __init__(self, out_dir, prefix: str, formats=("png", "svg"), dpi: int = 150,
+                 glue: bool = True):
+        self.out_dir = Path(out_dir)
+        self.prefix = prefix
+        self.formats = tuple(formats)
+        self.dpi = dpi
+        self.glue = glue
+        self.names: list = []
+
+    def __call__(self, fig, name: str, key: str) -> list:
+        """Save ``fig`` as ``prefix + name``, glue it under ``key``, close it; return the paths."""
+        import matplotlib.pyplot as plt
+
+        from .plotting import save_figure
+
+        full = self.prefix + name
+        eng = fig.get_layout_engine()
+        if eng is not None:  # lay out once, then freeze it for every render
+            eng.execute(fig)
+            fig.set_layout_engine("none")
+        paths = save_figure(fig, self.out_dir, full, self.formats, dpi=self.dpi)
+        self.names.append(full)
+        if self.glue:
+            from IPython.display import Image
+            from myst_nb import glue
+
+            png = next(p for p in paths if p.suffix == ".png")
+            glue(key, Image(filename=str(png)), display=False)
+        plt.close(fig)
+        return paths

@@ -37,6 +37,8 @@ __all__ = [
     "labelled_gaits",
     "gait_from_record",
     "steering_composite",
+    "diagonal_profile",
+    "fit_circle",
     "DATA_DIR",
 ]
 
@@ -110,6 +112,81 @@ def sliding_field(gait: str = "trot", u1=(1.0, 1.0), grid=41, **kw) -> Field:
     A, B = np.meshgrid(g, g, indexing="ij")
     z, za, zb = net_displacements(gait, u1[0], u1[1], A, B, **kw)
     return Field("sliding", gait, A, B, z, za + zb, tuple(map(float, u1)))
+
+
+def diagonal_profile(field: Field, sign: int = 1):
+    """Net rotation per cycle along a diagonal of a field's input square (Fig. 6d/6e).
+
+    Picks the grid points with ``a = sign * b`` (``sign=+1``: the diagonal, equal inputs;
+    ``sign=-1``: the anti-diagonal, opposite inputs) and orders them by ``a``.
+
+    Parameters
+    ----------
+    field : Field
+        A field on a square grid, ``a`` and ``b`` shaped ``(n, n)``.
+    sign : {1, -1}
+
+    Returns
+    -------
+    u : array, shape (m,)
+        The first input ``a`` on the diagonal, increasing (``m = n`` on a symmetric grid).
+    theta : array, shape (m,)
+        Net rotation per cycle there, ``field.z[..., 2]``.
+
+    >>> f = sliding_field(grid=5)
+    >>> u, th = diagonal_profile(f, -1)
+    >>> u.tolist(), bool(th[0] * th[-1] < 0)  # opposite slides turn the body, left vs right
+    ([-1.0, -0.5, 0.0, 0.5, 1.0], True)
+    """
+    if sign not in (1, -1):
+        raise InputRangeError(f"sign must be +1 or -1; got {sign!r}")
+    m = np.isclose(field.a, sign * field.b)
+    order = np.argsort(field.a[m])
+    return field.a[m][order], field.z[..., 2][m][order]
+
+
+def fit_circle(xy):
+    r"""Least-squares circle through planar points: ``(center (2,), radius)``.
+
+    An algebraic (Kasa) fit, used to cross-check a steering gait's turning radius
+    against the points its body reaches at the end of each cycle.  Exact for points on
+    one circle (three or more, not all on a line).
+
+    Parameters
+    ----------
+    xy : array, shape (k, 2)
+        At least three points, not collinear.
+
+    Returns
+    -------
+    center : array, shape (2,)
+    radius : float
+
+    Raises
+    ------
+    InputRangeError
+        Fewer than three points, or collinear points (no finite circle).
+
+    Notes
+    -----
+    A circle with center :math:`c` and radius :math:`r` satisfies
+    :math:`|p|^2 = 2\, c \cdot p + (r^2 - |c|^2)`, which is linear in
+    :math:`(c, r^2 - |c|^2)`; the fit solves it in the least-squares sense.
+
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> c, r = fit_circle(np.c_[1.0 + 2.0 * np.cos(t), -3.0 + 2.0 * np.sin(t)])
+    >>> c.round(10) + 0.0, round(r, 10)
+    (array([ 1., -3.]), 2.0)
+    """
+    p = np.asarray(xy, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or len(p) < 3:
+        raise InputRangeError(f"need points shaped (k >= 3, 2); got shape {p.shape}")
+    A = np.c_[2 * p, np.ones(len(p))]
+    sol, _, rank, sv = np.linalg.lstsq(A, (p ** 2).sum(1), rcond=None)
+    r2 = sol[2] + sol[:2] @ sol[:2]
+    if rank < 3 or sv[-1] <= 1e-12 * sv[0] or not r2 > 0:
+        raise InputRangeError("the points are collinear (or coincide): no circle through them")
+    return sol[:2], float(np.sqrt(r2))
 
 
 def speed_gains(values=(0.1, 0.4, 0.7)) -> np.ndarray:

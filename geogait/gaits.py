@@ -52,6 +52,8 @@ __all__ = [
     "composite",
     "subgait_trajectory",
     "check_inputs",
+    "gauss_legendre_phase",
+    "panel_integral",
 ]
 
 #: The slide unit: ``u2 = 1`` shifts the stance window by ``SIGMA`` in arc length.
@@ -538,3 +540,92 @@ def net_displacements(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=No
     za = subgait_displacements(stances[0], alpha_star[0], u1a, u2a, t0, tpi, sigma)[0]
     zb = subgait_displacements(stances[1], alpha_star[1], u1b, u2b, t0, tpi, sigma)[0]
     return se2.compose(za, zb), za, zb
+
+
+def gauss_legendre_phase(n: int):
+    """Gauss-Legendre nodes and weights for integrals over the stance phase ``[0, pi]``.
+
+    Parameters
+    ----------
+    n : int
+        Number of points; exact for polynomials of degree ``2 n - 1`` in ``tau``.
+
+    Returns
+    -------
+    tau, w : arrays, shape (n,)
+        Nodes in ``(0, pi)`` and weights summing to ``pi``.
+
+    >>> tau, w = gauss_legendre_phase(3)
+    >>> bool(np.isclose(w.sum(), np.pi)), bool(np.isclose((w * tau ** 2).sum(), np.pi ** 3 / 3))
+    (True, True)
+    """
+    x, w = np.polynomial.legendre.leggauss(n)
+    return (x + 1) * np.pi / 2, w * np.pi / 2
+
+
+def panel_integral(gait, n_quad: int = 24, rotate: bool = False, per_subgait: bool = False):
+    r"""Integral of the two-beat panel (eq. 15) over the half cycle, by Gauss-Legendre quadrature.
+
+    The integrand is the body velocity per unit gait phase of both stances,
+    :meth:`Subgait.stance_velocity`: the first pair at phase ``tau`` plus the second pair at
+    its mirrored phase ``pi - tau`` (the two-beat panel times the path speeds), integrated
+    over ``tau`` in ``[0, pi]``.
+
+    * ``rotate=False``: the body-frame velocities are summed as they are.  This is the
+      paper's first-order reading of the panel: its theta row is the net rotation exactly
+      (planar rotations commute), its x and y rows differ from the net translation by how
+      much the body turns during the stances.
+    * ``rotate=True``: each (x, y) velocity is first rotated by the body's heading at that
+      instant, measured in the frame at the start of the cycle (heading
+      :math:`\theta_a(\tau)` during the first stance, :math:`z_a^\theta + \theta_b(\tau)`
+      during the second).  The x and y rows then integrate the world-frame velocity and
+      reproduce the net translation of :meth:`TwoBeatGait.net_displacement` up to the
+      quadrature error; the theta row is unchanged.
+
+    Parameters
+    ----------
+    gait : TwoBeatGait
+    n_quad : int
+        Gauss-Legendre points on ``[0, pi]`` (see :func:`gauss_legendre_phase`).
+    rotate : bool
+        Rotate the translation rates into the cycle-start frame before integrating.
+    per_subgait : bool
+        Return the two stances' contributions separately.
+
+    Returns
+    -------
+    array, shape (3,) or (2, 3) with ``per_subgait``
+        Rows ``(x, y, theta)``; with ``per_subgait`` the first and the second subgait.
+
+    Notes
+    -----
+    With :math:`v_k(\tau) = dz_k(\alpha_k(\tau))\, \ell_k / \pi` (:math:`\ell_k` the signed
+    stance path length) and :math:`(t_i, w_i)` the nodes and weights,
+
+    .. math::
+        I = \sum_i w_i \left[ R(\phi_a(t_i))\, v_a(t_i) + R(\phi_b(\pi - t_i))\, v_b(\pi - t_i)
+        \right],
+
+    with :math:`R` the identity (``rotate=False``) or the rotation by the heading
+    :math:`\phi` (``rotate=True``) acting on the (x, y) rows.
+
+    >>> g = TwoBeatGait("trot", u1=(1, 1))
+    >>> z = g.net_displacement()
+    >>> bool(np.allclose(panel_integral(g, 32, rotate=True), z, atol=1e-10))
+    True
+    >>> bool(abs(panel_integral(g, 32)[1] - z[1]) > 1e-3)  # the plain panel misses the turning
+    True
+    """
+    t, w = gauss_legendre_phase(n_quad)
+    sa, sb = gait.subgaits
+    pa = sa.stance_velocity(t)
+    pb = sb.stance_velocity(np.pi - t)
+    if rotate:
+        tha = sa.stance_pose(t)[:, 2]
+        thb = sa.displacement()[2] + sb.stance_pose(np.pi - t)[:, 2]
+        pa, pb = (np.stack([np.cos(th) * v[:, 0] - np.sin(th) * v[:, 1],
+                            np.sin(th) * v[:, 0] + np.cos(th) * v[:, 1], v[:, 2]], -1)
+                  for th, v in ((tha, pa), (thb, pb)))
+    if per_subgait:
+        return np.stack([(pa * w[:, None]).sum(0), (pb * w[:, None]).sum(0)])
+    return ((pa + pb) * w[:, None]).sum(0)

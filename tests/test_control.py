@@ -192,3 +192,51 @@ def test_steering_gaits_turn_and_straight_ones_do_not():
     np.testing.assert_allclose(se2.compose(zb7, za7), z5 * np.array([-1.0, 1.0, -1.0]), atol=1e-12)
     assert float(gg.turning_radius(se2.compose(zb7, za7))) == pytest.approx(
         -control.gait_from_record(recs[5]).turning_radius(), rel=1e-9)
+
+
+# --- circle fit (turning-radius cross-check) and diagonal profiles ------------------------
+
+
+def test_fit_circle_recovers_an_exact_circle():
+    t = np.array([0.1, 0.9, 2.0, 3.5, 5.0])
+    center, radius = control.fit_circle(np.c_[-2.0 + 3.5 * np.cos(t), 0.5 + 3.5 * np.sin(t)])
+    np.testing.assert_allclose(center, [-2.0, 0.5], atol=1e-12)
+    assert abs(radius - 3.5) < 1e-12
+
+
+def test_fit_circle_on_noisy_points_is_close_to_the_true_circle():
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 2 * np.pi, 200, endpoint=False)
+    p = np.c_[4.0 + 10.0 * np.cos(t), -1.0 + 10.0 * np.sin(t)] + rng.normal(0.0, 0.01, (200, 2))
+    center, radius = control.fit_circle(p)
+    assert np.max(np.abs(center - [4.0, -1.0])) < 5e-3
+    assert abs(radius - 10.0) < 5e-3
+
+
+def test_fit_circle_matches_the_turning_radius_of_a_steering_gait():
+    g = gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(1.0, -1.0))
+    ends = np.array([se2.power(g.net_displacement(), k) for k in range(6)])
+    _, radius = control.fit_circle(ends[:, :2])
+    assert abs(radius - abs(g.turning_radius())) < 1e-9 * abs(g.turning_radius())
+
+
+@pytest.mark.parametrize("points", [
+    [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [-3.0, -3.0]],   # collinear
+    [[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]],                 # one point repeated
+    [[0.0, 0.0], [1.0, 0.0]],                             # too few
+])
+def test_fit_circle_rejects_points_without_a_finite_circle(points):
+    with pytest.raises(gg.errors.InputRangeError):
+        control.fit_circle(points)
+
+
+def test_diagonal_profile_sorts_the_diagonal_and_reads_theta():
+    f = control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
+    for sign in (1, -1):
+        u, th = control.diagonal_profile(f, sign)
+        assert np.all(np.diff(u) > 0) and len(u) == 9
+        for ui, ti in zip(u, th):
+            z = gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(ui, sign * ui)).net_displacement()
+            assert abs(ti - z[2]) < 1e-10
+    with pytest.raises(gg.errors.InputRangeError):
+        control.diagonal_profile(f, 0)

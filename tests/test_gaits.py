@@ -492,3 +492,33 @@ def test_stance_velocity_integrates_to_the_subgait_rotation():
     theta = float((sg.stance_velocity(tau)[:, 2] * w).sum() * np.pi / 2)
     assert abs(sg.displacement()[2]) > 0.05
     assert theta == pytest.approx(sg.displacement()[2], abs=1e-10)
+
+
+# --- panel integral (eq. 15 integrated over the half cycle) -------------------------------
+
+
+def test_rotated_panel_integral_reproduces_forward_trot_net_translation(trot):
+    z = trot.net_displacement()
+    rotated = gg.gaits.panel_integral(trot, 48, rotate=True)
+    np.testing.assert_allclose(rotated[:2], z[:2], rtol=0, atol=1e-10)
+
+
+def test_panel_integral_theta_row_is_net_rotation_of_a_steering_gait():
+    g = gg.TwoBeatGait("trot", u1=(1.0, 1.0), u2=(1.0, -1.0))
+    z = g.net_displacement()
+    assert abs(z[2]) > 0.05  # the slides do turn the body
+    for rotate in (False, True):
+        assert abs(gg.gaits.panel_integral(g, 48, rotate=rotate)[2] - z[2]) < 1e-10
+
+
+def test_per_subgait_panel_integrals_are_the_subgaits_rotations_and_sum_to_the_total():
+    g = gg.TwoBeatGait("trot", u1=(0.5, 1.0), u2=(0.5, -0.25))
+    parts = gg.gaits.panel_integral(g, 40, per_subgait=True)
+    np.testing.assert_allclose(parts[:, 2], g.subgait_displacements()[:, 2], atol=1e-10)
+    np.testing.assert_allclose(parts.sum(0), gg.gaits.panel_integral(g, 40), atol=1e-14)
+
+
+def test_gauss_legendre_phase_integrates_polynomials_over_the_stance_exactly():
+    tau, w = gg.gaits.gauss_legendre_phase(4)  # exact up to degree 7
+    assert np.all((tau > 0) & (tau < np.pi))
+    assert abs((w * tau ** 7).sum() - np.pi ** 8 / 8) < 1e-9

@@ -30,6 +30,7 @@ __all__ = [
     "course_contours",
     "straight_paths",
     "body_path",
+    "sliding_panels",
 ]
 
 #: (symbol, unit) of the three displacement components, in order (x, y, theta)
@@ -322,3 +323,55 @@ def body_path(ax, trajectory, *, labels=None, colors=SEGMENT_COLORS, arrow_every
     ax.set_xlabel("world $x$ [length units]")
     ax.set_ylabel("world $y$ [length units]")
     return {"lines": lines, "arrows": arrows, "labels": texts}
+
+
+def sliding_panels(axes, field, profiles, marks=(), *, panel=""):
+    """A sliding field's x, y and theta panels plus its rotation along the two diagonals.
+
+    Parameters
+    ----------
+    axes : sequence of 4 Axes
+        The first three get :func:`field_panels` (with :func:`diagonals` and the marked
+        gaits), the fourth the theta profiles.
+    field : Field
+        A sliding field, ``field.z`` shape (n, n, 3).
+    profiles : tuple of 4 arrays, shape (m,)
+        ``(u_diag, theta_diag, u_anti, theta_anti)``: :func:`geogait.control.diagonal_profile`
+        of ``field`` with sign +1 and -1.
+    marks : sequence of dict
+        Gait records (``"label"``, ``"u2"``) to mark; gaits with equal slides share one dot.
+    panel : str
+        Panel id for the titles, e.g. ``"6d"``.
+
+    Returns
+    -------
+    dict
+        ``"fields"`` (what :func:`field_panels` returned) and ``"profiles"`` (two Line2D).
+
+    >>> from matplotlib.figure import Figure
+    >>> import geogait as gg
+    >>> f = gg.control.sliding_field(grid=5)
+    >>> prof = (*gg.control.diagonal_profile(f, 1), *gg.control.diagonal_profile(f, -1))
+    >>> arts = sliding_panels(Figure(figsize=(12, 3)).subplots(1, 4), f, prof,
+    ...                       [{"label": 4, "u2": [0.5, -0.5]}, {"label": 5, "u2": [0.5, -0.5]}])
+    >>> len(arts["fields"]), len(arts["profiles"])
+    (3, 2)
+    """
+    out = field_panels(axes[:3], field, panel=panel)
+    groups = {}
+    for r in marks:  # gaits with equal slides share one dot
+        groups.setdefault(tuple(r["u2"]), []).append(str(r["label"]))
+    for ax in axes[:3]:
+        diagonals(ax)
+        if groups:
+            mark_inputs(ax, np.array(list(groups)), [", ".join(v) for v in groups.values()])
+    s_d, th_d, s_a, th_a = profiles
+    ax = axes[3]
+    lines = (ax.plot(s_d, th_d, "-", lw=2, label=r"along $u_2^{13} = u_2^{24}$")
+             + ax.plot(s_a, th_a, "--", lw=2, label=r"along $u_2^{13} = -u_2^{24}$"))
+    ax.axhline(0, color="0.7", lw=0.6)
+    ax.set_xlabel(r"$u_2^{13}$ on the diagonal")
+    ax.set_ylabel(r"net $\theta$ per cycle [rad]")
+    ax.set_title(f"({panel}) rotation on the diagonals")
+    ax.legend(fontsize=8)
+    return {"fields": out, "profiles": lines}

@@ -38,6 +38,8 @@ __all__ = [
     "draw_displacement_arrow",
     "label_shape_axes",
     "draw_phase_panel",
+    "draw_variant_paths",
+    "draw_variant_motion",
 ]
 
 PANEL_NAMES = ("x", "y", r"\theta")
@@ -299,3 +301,114 @@ def draw_phase_panel(ax, tau, curves, total, cmap="RdBu_r", vlim=None, strip_alp
     ax.set_xlim(tau[0], tau[-1])
     ax.set_ylim(lo - pad, hi + pad)
     return im
+
+
+def draw_variant_paths(axes, variants, colors, label, reference, n=101):
+    """One ``B_13`` panel per gait variant: its first stance path against a reference path.
+
+    Each panel shows the contours of the first pair's F (grey), its singular shapes, the
+    reference gait's stance path as a wide grey band and the variant's path on top, with
+    ``alpha_0``, ``alpha_pi`` and ``alpha_*`` labelled (Fig. 5a/5b, top row).
+
+    Parameters
+    ----------
+    axes : sequence of Axes, one per variant
+    variants : dict
+        Input value -> :class:`~geogait.gaits.TwoBeatGait`, drawn in order.
+    colors : dict
+        Input value -> matplotlib colour.
+    label : str
+        Title template, formatted with the input value, e.g. ``"$u_1^{{13}} = {:g}$"``.
+    reference : TwoBeatGait
+        The gait drawn underneath (the fiducial trot).
+    n : int
+        Grid points per axis of the F contours.
+
+    Returns
+    -------
+    list of Axes
+
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import geogait as gg
+    >>> fid = gg.TwoBeatGait("trot")
+    >>> fig, axs = plt.subplots(1, 2)
+    >>> v = {0.5: gg.TwoBeatGait("trot", u1=(0.5, 1)), -0.5: gg.TwoBeatGait("trot", u1=(-0.5, 1))}
+    >>> len(draw_variant_paths(axs, v, {0.5: "C0", -0.5: "C1"}, "u = {:g}", fid, n=11))
+    2
+    >>> plt.close(fig)
+    """
+    for k, (ax, (key, g)) in enumerate(zip(axes, variants.items())):
+        sg = g.subgaits[0]
+        draw_F_contours(ax, sg.stance, n=n, levels=10, cmap="Greys")
+        mark_singular_shapes(ax, sg.stance, label=False, annotate=False)
+        draw_stance_path(ax, reference.subgaits[0], color="0.7", lw=5, arrows=0, ends=False, star=False)
+        draw_stance_path(ax, sg, color=colors[key], lw=2.2, arrows=1, end_labels=True)
+        label_shape_axes(ax, sg.stance.pair, title=label.format(key))
+        if k:
+            ax.set_ylabel("")
+    return list(axes)
+
+
+def draw_variant_motion(ax_path, ax_z, variants, colors, label, cycles=5, n_per_cycle=200,
+                        robots=True):
+    """Body paths and per-cycle displacements of gait variants (Fig. 5a/5b, bottom row).
+
+    ``ax_path`` gets each variant's body path over ``cycles`` cycles in the world frame,
+    with dots at the cycle ends (the powers ``z^k``) and, with ``robots``, the robot at
+    the end; ``ax_z`` gets each per-cycle displacement ``z`` as an arrow with a heading
+    tick (:func:`draw_displacement_arrow`).
+
+    Parameters
+    ----------
+    ax_path, ax_z : Axes
+    variants : dict
+        Input value -> :class:`~geogait.gaits.TwoBeatGait`.
+    colors : dict
+        Input value -> matplotlib colour.
+    label : str
+        Legend template, formatted with the input value.
+    cycles, n_per_cycle : int
+        Passed to :meth:`~geogait.gaits.TwoBeatGait.trajectory`.
+    robots : bool
+
+    Returns
+    -------
+    list of Trajectory
+        The sampled trajectories, in the order of ``variants``.
+
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import geogait as gg
+    >>> fig, (a, b) = plt.subplots(1, 2)
+    >>> trs = draw_variant_motion(a, b, {1.0: gg.TwoBeatGait("trot")}, {1.0: "k"}, "u = {:g}",
+    ...                           cycles=2, n_per_cycle=20)
+    >>> trs[0].pose.shape  # cycles * n_per_cycle samples plus the final pose
+    (41, 3)
+    >>> plt.close(fig)
+    """
+    trajectories = []
+    for key, g in variants.items():
+        tr = g.trajectory(cycles, n_per_cycle)
+        trajectories.append(tr)
+        ax_path.plot(tr.pose[:, 0], tr.pose[:, 1], "-", color=colors[key], lw=1.8,
+                     label=label.format(key))
+        ends = np.array([se2.power(g.net_displacement(), k) for k in range(cycles + 1)])
+        ax_path.plot(ends[:, 0], ends[:, 1], "o", color=colors[key], ms=3)
+        if robots:
+            draw_system(ax_path, g.system, tr.alpha[-1], tr.pose[-1], tr.contact[-1],
+                        color=colors[key], alpha_fill=0.35)
+        draw_displacement_arrow(ax_z, g.net_displacement(), color=colors[key], heading_len=0.25)
+    ax_path.set_aspect("equal")
+    ax_path.set_xlabel("world $x$ (length units)")
+    ax_path.set_ylabel("world $y$ (length units)")
+    ax_path.legend(fontsize=8, loc="best")
+    ax_z.plot(0, 0, "k+", ms=10)
+    ax_z.set_aspect("equal")
+    ax_z.autoscale_view()
+    ax_z.margins(0.15)
+    ax_z.set_xlabel("$z^x$ per cycle")
+    ax_z.set_ylabel("$z^y$ per cycle")
+    return trajectories
