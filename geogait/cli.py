@@ -260,15 +260,17 @@ def _positive_int(text):
     return v
 
 
-def _add_gait_args(p, scale_default=(1.0, 1.0), slide_default=(0.0, 0.0)):
-    p.add_argument("--gait", default="trot", choices=sorted(GAIT_PAIRS),
-                   help="two-beat gait (default: trot = S13 <-> S24)")
+def _add_gait_args(p, scale_default=(1.0, 1.0), slide_default=(0.0, 0.0), gait_default="trot",
+                   gait_help="two-beat gait (default: trot = S13 <-> S24)", allow_flag=True):
+    """Add ``--gait``, ``--scale``, ``--slide`` (and ``--allow-out-of-range``) to a sub-parser."""
+    p.add_argument("--gait", default=gait_default, choices=sorted(GAIT_PAIRS), help=gait_help)
     p.add_argument("--scale", nargs=2, type=float, metavar=("U1A", "U1B"), default=scale_default,
                    help="scaling inputs u1 of the two subgaits, each in [-1, 1] (default: 1 1)")
     p.add_argument("--slide", nargs=2, type=float, metavar=("U2A", "U2B"), default=slide_default,
                    help="sliding inputs u2 of the two subgaits, each in [-1, 1] (default: 0 0)")
-    p.add_argument("--allow-out-of-range", action="store_true",
-                   help="permit inputs outside [-1, 1]")
+    if allow_flag:
+        p.add_argument("--allow-out-of-range", action="store_true",
+                       help="permit inputs outside [-1, 1]")
 
 
 def build_parser() -> argparse.ArgumentParser:

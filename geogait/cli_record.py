@@ -29,8 +29,8 @@ from pathlib import Path
 from urllib.parse import quote
 
 from . import scenarios as scn
+from .cli import _add_gait_args
 from .errors import GeogaitError
-from .systems import GAIT_PAIRS
 
 __all__ = [
     "add_parsers",
@@ -47,7 +47,8 @@ __all__ = [
 
 #: Where recordings go unless ``--out`` says otherwise.
 DEFAULT_DIR = Path("build/recordings")
-EXIT_OK, EXIT_ERROR, EXIT_NO_DISPLAY = 0, 1, 2
+#: Exit codes: bad input of any kind exits 2, like argparse (and the rest of the CLI).
+EXIT_OK, EXIT_ERROR, EXIT_NO_DISPLAY = 0, 2, 2
 
 
 def add_parsers(subparsers) -> None:
@@ -62,23 +63,8 @@ def add_parsers(subparsers) -> None:
     rec.add_argument("--list", action="store_true", help="list the scenarios and exit")
     rec.add_argument("--out", help=f"output .rrd file or folder (default {DEFAULT_DIR}/)")
     rec.add_argument("--smoke", action="store_true", help="few samples per cycle (quick check)")
-    rec.add_argument("--gait", choices=sorted(GAIT_PAIRS), help="record this gait instead")
-    rec.add_argument(
-        "--scale",
-        nargs=2,
-        type=float,
-        metavar=("U1A", "U1B"),
-        default=(1.0, 1.0),
-        help="scaling inputs u1 of the two subgaits (default 1 1)",
-    )
-    rec.add_argument(
-        "--slide",
-        nargs=2,
-        type=float,
-        metavar=("U2A", "U2B"),
-        default=(0.0, 0.0),
-        help="sliding inputs u2 of the two subgaits (default 0 0)",
-    )
+    _add_gait_args(rec, gait_default=None, allow_flag=False,
+                   gait_help="record this gait, given by its inputs, instead of a scenario")
     rec.add_argument("--cycles", type=int, default=3, help="gait cycles (default 3)")
     rec.set_defaults(func=cmd_record)
 
@@ -112,7 +98,7 @@ def _size(n: int) -> str:
 
 
 def cmd_record(args) -> int:
-    """Handler of ``record``: returns 0 on success, 1 on bad input."""
+    """Handler of ``record``: returns 0 on success, 2 on bad input."""
     from .recording import record  # rerun is imported only when recording
 
     if args.list:

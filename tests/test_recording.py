@@ -343,13 +343,13 @@ def test_cli_record_default_folder(parser, capsys, tmp_path, monkeypatch):
 
 
 def test_cli_record_bad_inputs_exit_1(parser, capsys, tmp_path):
-    assert run(parser, ["record", "moonwalk", "--out", str(tmp_path)]) == 1
+    assert run(parser, ["record", "moonwalk", "--out", str(tmp_path)]) == 2
     assert "forward_trot" in capsys.readouterr().err
     assert (
-        run(parser, ["record", "--gait", "trot", "--scale", "2", "1", "--out", str(tmp_path)]) == 1
+        run(parser, ["record", "--gait", "trot", "--scale", "2", "1", "--out", str(tmp_path)]) == 2
     )
     assert "outside the allowed range" in capsys.readouterr().err
-    assert run(parser, ["record"]) == 1
+    assert run(parser, ["record"]) == 2
     assert list(tmp_path.iterdir()) == []
 
 
@@ -357,7 +357,7 @@ def test_cli_replay_resolves_names_and_checks(parser, capsys, tmp_path, monkeypa
     assert cli_record.resolve_recording("forward_trot") == Path("build/recordings/forward_trot.rrd")
     assert cli_record.resolve_recording("x/y.rrd") == Path("x/y.rrd")
     monkeypatch.chdir(tmp_path)
-    assert run(parser, ["replay", "forward_trot"]) == 1  # not recorded here
+    assert run(parser, ["replay", "forward_trot"]) == 2  # not recorded here
     assert "does not exist" in capsys.readouterr().err
     args = parser.parse_args(["replay", "forward_trot", "--web", "--port", "9191"])
     assert args.web and args.port == 9191
