@@ -14,11 +14,11 @@ myst-nb (the publisher imports them when it is called).
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from ._io import atomic_write
 
 __all__ = ["write_numbers", "read_numbers", "FigurePublisher"]
 
@@ -49,11 +49,8 @@ def write_numbers(out_dir, chapter: str, numbers: dict) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     final = folder / f"{chapter}.json"
     doc = {"chapter": chapter, "geogait_version": __version__, "numbers": _plain(numbers)}
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".json.part")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(doc, fh, indent=2, sort_keys=True)
-    os.replace(tmp, final)
-    return final
+    text = json.dumps(doc, indent=2, sort_keys=True)
+    return atomic_write(final, lambda fh: fh.write(text.encode()))
 
 
 def read_numbers(out_dir, chapter: str) -> dict:

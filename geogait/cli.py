@@ -29,14 +29,13 @@ import argparse
 import importlib.util
 import io
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from . import __version__, control, se2
+from ._io import atomic_write
 from .errors import GeogaitError
 from .gaits import SIGMA, T0, TwoBeatGait
 from .systems import GAIT_PAIRS
@@ -90,33 +89,6 @@ def _fmt_pose(z) -> str:
 def _json_float(v):
     v = float(v)
     return v if np.isfinite(v) else None
-
-
-def atomic_write(path, write) -> Path:
-    """Write a file atomically: ``write(fileobj)`` into a temporary file, then ``os.replace``.
-
-    Parameters
-    ----------
-    path : str or Path
-    write : callable
-        Called with a binary file object open for writing.
-
-    >>> import tempfile, pathlib
-    >>> d = pathlib.Path(tempfile.mkdtemp())
-    >>> atomic_write(d / "a.txt", lambda f: f.write(b"hi")).read_text()
-    'hi'
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
 
 
 def _write_csv(path, header, rows, fmt):

@@ -12,13 +12,12 @@ paper panel.  Chapter-specific panels live in submodules:
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from .. import se2
+from .._io import atomic_write
 
 __all__ = ["save_figure", "draw_system", "shape_grid"]
 
@@ -36,12 +35,8 @@ def save_figure(fig, out_dir, name: str, formats=("png", "svg"), dpi: int = 150)
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
     for fmt in formats:
-        final = folder / f"{name}.{fmt}"
-        fd, tmp = tempfile.mkstemp(dir=folder, suffix=f".{fmt}.part")
-        os.close(fd)
-        fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")
-        os.replace(tmp, final)
-        paths.append(final)
+        paths.append(atomic_write(folder / f"{name}.{fmt}", lambda fh, fmt=fmt: fig.savefig(
+            fh, format=fmt, dpi=dpi, bbox_inches="tight")))
     return paths
 
 

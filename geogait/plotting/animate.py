@@ -16,8 +16,6 @@ True
 
 from __future__ import annotations
 
-import os
-import tempfile
 import re
 from pathlib import Path
 
@@ -27,6 +25,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.figure import Figure
 
 from .. import scenarios as scn
+from .._io import atomic_write
 from . import STANCE_COLOR, SWING_COLOR, draw_system
 
 __all__ = ["trajectory_html", "animation_file", "frame_indices", "offline"]
@@ -188,8 +187,4 @@ def animation_file(trajectory, path, stances=None, title: str = "", **kw) -> Pat
         f"<title>{title or 'geogait animation'}</title></head>\n<body>\n"
         f"{body}\n</body></html>\n"
     )
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".html.part")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(page)
-    os.replace(tmp, path)
-    return path
+    return atomic_write(path, lambda fh: fh.write(page.encode("utf-8")))
