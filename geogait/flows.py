@@ -55,7 +55,7 @@ def _sing_event(stance):
     return ev
 
 
-def _saddle_events(stance, F0: float, sign: float = 1.0, n_state: int = 2):
+def _saddle_events(stance, F0: float, sign: float = 1.0):
     """Terminal events at the saddles of ``F`` that lie on the level ``F0``.
 
     A level curve can run into a saddle only when its level equals the saddle's ``F``
@@ -408,7 +408,7 @@ def integrate_stance(stance, alpha0, t, g0=None, n_eval: int | None = None, chec
             f"{t:.6g} leaves the swing limits at arc length {sol.t_events[1][0]:.6g}; use a "
             "shorter stance or another start shape."
         )
-    yend = sol.y[:, -1] if s_eval is None else sol.y[:, -1]
+    yend = sol.y[:, -1]
     a_end, g_end = yend[:2], yend[2:].copy()
     g_end[2] = se2.wrap(g_end[2])
     if n_eval:

@@ -47,6 +47,7 @@ __all__ = [
     "TwoBeatGait",
     "Trajectory",
     "subgait_displacements",
+    "stance_arc",
     "net_displacements",
     "turning_radius",
     "composite",
@@ -105,6 +106,34 @@ def check_inputs(name: str, value, lo: float = -1.0, hi: float = 1.0, allow: boo
     return v
 
 
+def stance_arc(u1, u2, t0=T0[0], tpi=T0[1], sigma=SIGMA):
+    """Arc lengths ``(s0, spi)`` of the stance ends from ``alpha*`` (eq. 13 with the slide unit).
+
+    ``s0 = u1 t0 + sigma u2`` and ``spi = -u1 tpi + sigma u2``; broadcasts over arrays.
+
+    >>> stance_arc(1.0, 0.5)
+    (1.0, -0.6000000000000001)
+    """
+    return u1 * t0 + sigma * u2, -u1 * tpi + sigma * u2
+
+
+def _stance_ends(curve, s0, spi):
+    """Check that the stance arc ``[s0, spi]`` fits the window and return its end shapes."""
+    curve.check_arc(s0, spi)
+    return curve(s0), curve(spi)
+
+
+def _gait_stances(name, system, alpha_star):
+    """The system, the two stance pairs and their reference shapes of gait ``name``."""
+    if name not in GAIT_PAIRS:
+        raise UnknownLegError(f"unknown gait {name!r}; choose one of {sorted(GAIT_PAIRS)}")
+    system = _gait_system(system)
+    stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
+    if alpha_star is None:
+        alpha_star = default_reference(name, stances)
+    return system, stances, alpha_star
+
+
 def subgait_displacements(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=SIGMA):
     """Exact displacements of many subgaits of one pair at once (the fast evaluator).
 
@@ -139,11 +168,7 @@ def subgait_displacements(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma
     True
     """
     u1, u2 = np.broadcast_arrays(np.asarray(u1, float), np.asarray(u2, float))
-    curve = stance.level_set(alpha_star)
-    s0 = u1 * t0 + sigma * u2
-    spi = -u1 * tpi + sigma * u2
-    curve.check_arc(s0, spi)
-    a0, api = curve(s0), curve(spi)
+    a0, api = _stance_ends(stance.level_set(alpha_star), *stance_arc(u1, u2, t0, tpi, sigma))
     return stance.stance_displacement(a0, api, check=False), a0, api
 
 
@@ -239,10 +264,8 @@ class Subgait:
         self.alpha_star = (stance.reference_point() if alpha_star is None
                            else np.asarray(finite(alpha_star, "alpha_star"), float))
         self.curve = stance.level_set(self.alpha_star)
-        self.s0 = self.u1 * self.t0 + self.sigma * self.u2
-        self.spi = -self.u1 * self.tpi + self.sigma * self.u2
-        self.curve.check_arc(self.s0, self.spi)
-        self.alpha_0, self.alpha_pi = self.curve(np.array([self.s0, self.spi]))
+        self.s0, self.spi = stance_arc(self.u1, self.u2, self.t0, self.tpi, self.sigma)
+        self.alpha_0, self.alpha_pi = _stance_ends(self.curve, self.s0, self.spi)
 
     def __repr__(self):
         return f"Subgait({self.stance.name}, u1={self.u1:g}, u2={self.u2:g})"
@@ -323,19 +346,14 @@ class TwoBeatGait:
 
     def __init__(self, name="trot", u1=(1.0, 1.0), u2=(0.0, 0.0), system=None, t0=T0[0], tpi=T0[1],
                  sigma=SIGMA, alpha_star=None, allow_out_of_range=False):
-        if name not in GAIT_PAIRS:
-            raise UnknownLegError(f"unknown gait {name!r}; choose one of {sorted(GAIT_PAIRS)}")
         self.name = name
-        self.system = _gait_system(system)
+        self.system, stances, alpha_star = _gait_stances(name, system, alpha_star)
         u1 = check_inputs("u1", u1, allow=allow_out_of_range)
         u2 = check_inputs("u2", u2, allow=allow_out_of_range)
         if u1.shape != (2,) or u2.shape != (2,):
             raise InputRangeError(f"u1 and u2 must each be a pair (one per subgait); got {u1!r}, {u2!r}")
         self.u1, self.u2 = tuple(u1), tuple(u2)
         self.pairs = GAIT_PAIRS[name]
-        stances = [self.system.stance(*p) for p in self.pairs]
-        if alpha_star is None:
-            alpha_star = default_reference(name, stances)
         self.subgaits = tuple(
             Subgait(s, a, u1[k], u2[k], t0, tpi, sigma, allow_out_of_range)
             for k, (s, a) in enumerate(zip(stances, alpha_star))
@@ -407,7 +425,7 @@ def subgait_trajectory(subgait, cycles=1, n_per_cycle=200, g0=None) -> Trajector
     return _sample([(subgait, subgait.stance.pair, 0.0)], subgait.stance.system, cycles, n_per_cycle, g0)
 
 
-def _sample(parts, system, cycles, n_per_cycle, g0, segment=0) -> Trajectory:
+def _sample(parts, system, cycles, n_per_cycle, g0) -> Trajectory:
     if not all(isinstance(v, (int, np.integer)) for v in (cycles, n_per_cycle)):
         raise InputRangeError(
             f"cycles and n_per_cycle must be integers; got {cycles!r}, {n_per_cycle!r}"
@@ -455,7 +473,7 @@ def _sample(parts, system, cycles, n_per_cycle, g0, segment=0) -> Trajectory:
     feet_body = system.foot_positions(alpha)
     feet = se2.act(pose[:, None, :], feet_body)
     return Trajectory(np.concatenate(taus), np.concatenate(cyc).astype(int), alpha,
-                      np.concatenate(contacts), pose, feet, np.full(len(pose), segment), system)
+                      np.concatenate(contacts), pose, feet, np.zeros(len(pose), int), system)
 
 
 def composite(steps, n_per_cycle: int = 200, g0=None) -> Trajectory:
@@ -522,9 +540,7 @@ def net_displacements(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=No
     >>> np.allclose(z, TwoBeatGait("trot").net_displacement(), atol=1e-12)
     True
     """
-    if name not in GAIT_PAIRS:
-        raise UnknownLegError(f"unknown gait {name!r}; choose one of {sorted(GAIT_PAIRS)}")
-    system = _gait_system(system)
+    system, stances, alpha_star = _gait_stances(name, system, alpha_star)
     ins = [check_inputs(n, v, allow=allow_out_of_range)
            for n, v in (("u1", u1a), ("u1", u1b), ("u2", u2a), ("u2", u2b))]
     try:
@@ -534,9 +550,6 @@ def net_displacements(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=No
             f"the input arrays do not broadcast to one shape ({[np.shape(v) for v in ins]}); "
             "pass arrays of one shape or scalars"
         ) from e
-    stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
-    if alpha_star is None:
-        alpha_star = default_reference(name, stances)
     za = subgait_displacements(stances[0], alpha_star[0], u1a, u2a, t0, tpi, sigma)[0]
     zb = subgait_displacements(stances[1], alpha_star[1], u1b, u2b, t0, tpi, sigma)[0]
     return se2.compose(za, zb), za, zb
