@@ -14,7 +14,8 @@ dev.py puts the shared venv first on ``PATH``, so every session runs the venv's 
                  machinery; never the published book)
 * ``browser``    every page of the book in headless Chromium (tests/test_book_browser.py);
                  ``-- smoke`` checks the smoke book
-* ``ci``         all of them, in that order, stopping at the first failure (dev.py test)
+* ``checks``     all of them, in that order, stopping at the first failure, on this checkout
+* ``ci``         ``checks`` on a fresh clone of HEAD in an empty temporary folder (dev.py test)
 * ``mutation``   (not part of ``ci``) mutation testing of the pure modules with mutmut
                  (pinned in requirements.txt), one module at a time at ``nice -n 19``:
                  ``python3 dev.py nox -- -s mutation -- [MODULE ...] [--sample N]
@@ -187,8 +188,43 @@ def browser(session: nox.Session) -> None:
 
 
 @nox.session(requires=["lint", "tests", "notebooks", "book", "browser"])
+def checks(session: nox.Session) -> None:
+    """Every check, on this checkout as it is; nox runs the required sessions in order."""
+
+
+@nox.session
 def ci(session: nox.Session) -> None:
-    """Everything CI checks; nox runs the required sessions first, in order."""
+    """:func:`checks` on a fresh clone of HEAD in an empty temporary folder (``dev.py test``).
+
+    A user's clone has nothing beside it, so CI must not either: a file the book or the
+    tests read from outside the repository, or one that is not committed, fails here.
+    Uncommitted changes are not tested (a line says so). The clone is removed after a
+    green run and kept, with its path printed, after a red one.
+    """
+    import tempfile
+
+    git = ["git", "-C", str(layout.ROOT)]
+    head = subprocess.run(git + ["rev-parse", "HEAD"], capture_output=True, text=True,
+                          check=True).stdout.strip()
+    dirty = subprocess.run(git + ["status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True, check=True).stdout.splitlines()
+    if dirty:
+        session.warn(f"{len(dirty)} uncommitted change(s) are not tested: ci tests HEAD "
+                     f"{head[:12]}, as CI would; commit them first")
+    folder = Path(tempfile.mkdtemp(prefix="geogait-ci-"))
+    clone = folder / "geogait"
+    session.log(f"fresh clone of HEAD {head[:12]} into {clone} (nothing beside it)")
+    subprocess.run(["git", "clone", "--quiet", "--no-checkout", str(layout.ROOT), str(clone)],
+                   check=True)
+    subprocess.run(["git", "-C", str(clone), "checkout", "--quiet", "--detach", head],
+                   check=True)
+    try:
+        session.run(sys.executable, str(clone / "dev.py"), "nox", "--", "-s", "checks",
+                    external=True, env={"PYTHONPATH": ""})
+    except BaseException:
+        session.log(f"the failed run's clone is kept for a look: {clone}")
+        raise
+    shutil.rmtree(folder, ignore_errors=True)
 
 
 #: Each pure module and its fast, targeted tests (pytest arguments: the test files that

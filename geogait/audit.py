@@ -1,8 +1,8 @@
 r"""Reproduction audit: the reference implementation's bookkeeping, emulated, against the paper.
 
 The published numbers of the paper (read from the authors' saved MATLAB outputs,
-``../shared/paper/published_values.json``) are not exact SE(2) results: the authors'
-code computed a subgait's displacement with its own bookkeeping (CONVENTIONS section 9).
+``data/published_values.json``) are not exact SE(2) results: the authors'
+code computed a subgait's displacement with its own bookkeeping (the book's conventions, C8).
 This module emulates that bookkeeping on top of the library's exact integration, so that
 each published reading can be set beside three numbers:
 
@@ -15,7 +15,7 @@ each published reading can be set beside three numbers:
 * **exact** -- the library's own result for the same stance paths (group products,
   :class:`~geogait.gaits.TwoBeatGait`).
 
-The recipe (CONVENTIONS section 9).  Let :math:`V = d\,\Delta\alpha_F` with ``d = -1`` for
+The recipe (conventions C8).  Let :math:`V = d\,\Delta\alpha_F` with ``d = -1`` for
 the forward trot's subgaits, ``t = (t0, tpi) = (0.8, 0.8)``, and let the body start at the
 identity at the start of one *full* stance path.
 
@@ -36,7 +36,7 @@ scaling path, ``u2 = +1`` on a sliding path).
 
 The labelled gaits of ``data/gaits.json`` are stored in the library's convention.  For
 the lateral gaits (``u1_13 = -1``, gaits 10-15) the authors reversed S13's flow (``d = +1``)
-instead of negating ``u1_13``, which flips the sign of ``u2_13`` (CONVENTIONS section 8);
+instead of negating ``u1_13``, which flips the sign of ``u2_13`` (conventions C7);
 :func:`emulated_inputs` maps a record to the authors' inputs, :func:`library_inputs` back.
 
 :func:`audit_entries` compares every published reading with all three numbers and states a
@@ -62,7 +62,7 @@ from scipy.integrate import solve_ivp
 
 from . import se2
 from ._arrays import as_last, finite
-from .control import labelled_gaits
+from .control import DATA_DIR, labelled_gaits
 from .errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
 from .gaits import (
     T0,
@@ -81,6 +81,7 @@ __all__ = [
     "ODE45_MAX_STEP_FRACTION",
     "AGREEMENT",
     "PUBLISHED_PATH",
+    "PROVENANCE_KEYS",
     "FullStance",
     "full_stance",
     "stance_window",
@@ -117,11 +118,13 @@ ODE45_ATOL = 1e-6
 ODE45_MAX_STEP_FRACTION = 0.1
 #: Agreement asked of the emulation (issue 9): within 0.01 of each reading.
 AGREEMENT = 0.01
-#: ``<repo>/../shared/paper/published_values.json``, the published readings.
+#: ``<repo>/data/published_values.json``, the published readings with their provenance.
 #:
 #: :meta hide-value:
-PUBLISHED_PATH = (Path(__file__).resolve().parent.parent / ".." / "shared" / "paper"
-                  / "published_values.json")
+PUBLISHED_PATH = DATA_DIR / "published_values.json"
+#: Optional provenance keys of a published reading (strings when present; the project's own
+#: file gives all three for every entry).
+PROVENANCE_KEYS = ("paper_figure", "script_figure", "how_read")
 RECIPES = ("scaling", "sliding")
 BOOKKEEPINGS = ("exact", "emulated", "sum")
 #: The path lengths ``(t0, tpi)`` of the authors' code (the fiducial).
@@ -382,7 +385,7 @@ class EmulatedSubgait:
 
 def emulated_subgait(stance, recipe, u, d=-1, *, alpha_star=None, t0=_T0, tpi=_TPI,
                      tol="exact") -> EmulatedSubgait:
-    """One subgait (or many, vectorised over ``u``) by the authors' recipe (CONVENTIONS 9).
+    """One subgait (or many, vectorised over ``u``) by the authors' recipe (conventions C8).
 
     Parameters
     ----------
@@ -476,8 +479,8 @@ def emulated_inputs(rec: dict) -> tuple:
     """The authors' ``(recipe, u, d)`` of both subgaits of a labelled-gait record.
 
     * A gait with any slide ran through the sliding recipe (both subgaits, ``|u1| = 1``);
-      ``u1 = -1`` there means the reversed flow ``d = +1`` with ``u2`` negated (CONVENTIONS
-      section 8, the lateral gaits 11-14).
+      ``u1 = -1`` there means the reversed flow ``d = +1`` with ``u2`` negated
+      (conventions C7, the lateral gaits 11-14).
     * A gait without slides ran through the scaling recipe; ``u1 = -1`` is again the reversed
       flow (gaits 10 and 15; the result is exact either way), any other ``u1 < 0`` the
       componentwise negation of section 9.
@@ -762,7 +765,9 @@ def load_published(path=None) -> list:
     """The entries of ``published_values.json`` (default :data:`PUBLISHED_PATH`), validated.
 
     Each entry has an ``id`` (str), ``what`` and ``source`` (str), a ``value`` (a number or
-    a list of numbers) and, optionally, ``u2``: a list as long as ``value``.
+    a list of numbers) and, optionally, ``u2``: a list as long as ``value``, and the
+    provenance strings of :data:`PROVENANCE_KEYS` (the paper's panel, the live script's
+    figure, and what was read off it).
 
     Raises
     ------
@@ -779,8 +784,8 @@ def load_published(path=None) -> list:
         doc = json.loads(path.read_text())
     except FileNotFoundError as e:
         raise DataFileError(
-            f"the published values file {path} does not exist; pass the path of "
-            "published_values.json (it lives in ../shared/paper/ beside the repository)"
+            f"the published values file {path} does not exist; pass the path of a readings "
+            "file laid out like the repository's data/published_values.json"
         ) from e
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
         raise DataFileError(f"the published values file {path} is not readable JSON ({e}); "
@@ -795,7 +800,8 @@ def load_published(path=None) -> list:
     seen = set()
     for e in vals:
         ok = (isinstance(e, dict) and isinstance(e.get("id"), str)
-              and all(isinstance(e.get(k), str) for k in ("what", "source")))
+              and all(isinstance(e.get(k), str) for k in ("what", "source"))
+              and all(isinstance(e.get(k, ""), str) for k in PROVENANCE_KEYS))
         v = e.get("value") if ok else None
         ok = ok and (num(v) or (isinstance(v, list) and v and all(num(x) for x in v)))
         if ok and "u2" in e:
@@ -806,7 +812,8 @@ def load_published(path=None) -> list:
             raise DataFileError(
                 f"entry {e!r} of {path} is malformed (or its id repeats): each entry needs a "
                 "unique string id, strings what and source, a number or a non-empty list of "
-                "numbers as value, and optionally u2, a list of numbers as long as value"
+                "numbers as value, optionally u2, a list of numbers as long as value, and "
+                "optionally the strings " + ", ".join(PROVENANCE_KEYS)
             )
         seen.add(e["id"])
     return vals

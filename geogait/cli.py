@@ -476,8 +476,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="print a JSON list, one object per reading with the keys "
                    + ", ".join(AUDIT_KEYS))
     p.add_argument("--published", default=None, metavar="FILE",
-                   help="the published values file (default: ../shared/paper/"
-                   "published_values.json beside the repository)")
+                   help="a file of published readings laid out like data/published_values.json "
+                   "(default: that file, the paper's readings with their provenance)")
     p.set_defaults(func=cmd_audit)
 
     from . import cli_mobility, cli_planning, cli_record  # they import this module

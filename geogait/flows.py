@@ -1,8 +1,8 @@
 r"""Flows along the unit field ``DeltaAlpha_F``, level curves of ``F``, and exact stance motion.
 
 The flow :math:`\Phi^t` solves :math:`\dot\alpha = \Delta\alpha_F(\alpha)`; the field
-has unit speed, so the flow time ``t`` is arc length in shape space (CONVENTIONS
-section 5).  Three tools:
+has unit speed, so the flow time ``t`` is arc length in shape space (conventions C4).
+Three tools:
 
 * :func:`flow` -- one tight-tolerance ODE solve (DOP853, ``rtol = atol = 1e-12``) followed
   by a Newton projection back onto the level set; accurate to about ``1e-11``.
@@ -570,7 +570,7 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
     swing window that is closest to ``near``.  Raises
     :class:`~geogait.errors.LevelSetError` when no zero lies inside the window, and
     :class:`~geogait.errors.SingularShapeError` when ``near`` is a singular shape.  For the trot pairs of the rigid
-    quadruped it returns the origin of ``B_ij`` (CONVENTIONS section 7).
+    quadruped it returns the origin of ``B_ij`` (conventions C6).
 
     Parameters
     ----------

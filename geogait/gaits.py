@@ -1,6 +1,6 @@
 r"""Subgaits with scaling and sliding inputs, and two-beat gaits (trot, bound, pace).
 
-A **subgait** of the stance pair ``S_ij`` (paper eqs. 6, 10, 13, 14; CONVENTIONS section 7)
+A **subgait** of the stance pair ``S_ij`` (paper eqs. 6, 10, 13, 14; conventions C6)
 is fixed by a reference shape :math:`\alpha_*`, path lengths ``(t0, tpi)``, a
 scaling input ``u1`` and a sliding input ``u2``.  With :math:`\Phi^s` the unit-speed
 flow along ``DeltaAlpha_F`` and the slide unit :math:`\sigma` (0.4),
@@ -18,7 +18,7 @@ motion) retraces it.  Because each stance is holonomic, the subgait's displaceme
 A **two-beat gait** (trot ``S13 <-> S24``, bound ``S12 <-> S34``, pace
 ``S23 <-> S14``) stands its first pair during ``[0, pi]`` and its second during
 ``[pi, 2 pi]``.  Its net displacement per cycle is the group product
-``z = z_a * z_b``; N cycles give ``z^N`` (CONVENTIONS section 8).
+``z = z_a * z_b``; N cycles give ``z^N`` (conventions C7).
 
 The fast evaluator works on arrays of inputs at once: :func:`stance_ends` gives the end
 shapes ``(alpha_0, alpha_pi)``, :func:`subgait_displacement` a subgait's ``z`` and
@@ -66,7 +66,7 @@ __all__ = [
     "MAX_QUADRATURE",
 ]
 
-#: The stance pairs of each two-beat gait, first and second (CONVENTIONS section 4).
+#: The stance pairs of each two-beat gait, first and second (conventions C3).
 GAIT_PAIRS = {"trot": ((1, 3), (2, 4)), "bound": ((1, 2), (3, 4)), "pace": ((2, 3), (1, 4))}
 #: The slide unit: ``u2 = 1`` shifts the stance window by ``SIGMA`` in arc length.
 SIGMA = 0.4
@@ -519,7 +519,7 @@ class TwoBeatGait:
         """Exact net displacement ``(z_a * z_b)^cycles``, shape ``(3,)``.
 
         The group product of the subgaits' displacements, where paper eq. 11 writes their
-        sum (:meth:`sum_approximation`; CONVENTIONS section 8).
+        sum (:meth:`sum_approximation`; conventions C7).
         ``cycles`` is an int >= 0 (:class:`~geogait.errors.ShapeInputError` for ``2.5``:
         a cycle count is never rounded).
         """
@@ -720,7 +720,7 @@ def cycle_displacement(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=N
     """Per-cycle displacements ``z = z_a * z_b`` of many two-beat gaits at once (fast evaluator).
 
     Vectorised and exact: :func:`subgait_displacement` for each pair, then the group
-    product (CONVENTIONS section 8).  For the two factors call :func:`subgait_displacement`.
+    product (conventions C7).  For the two factors call :func:`subgait_displacement`.
 
     Parameters
     ----------

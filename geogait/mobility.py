@@ -3,7 +3,7 @@ r"""Mobility metrics: what one body can do with one two-beat gait (pure).
 The paper's discussion asks for a "comprehensive mobility framework" connecting a robot's
 geometry to what it can do.  This module measures, for one planar sprawled quadruped and one
 two-beat gait (trot, bound or pace), with the fiducial path lengths ``(t0, tpi) = (0.8, 0.8)``
-and slide unit ``sigma = 0.4`` (CONVENTIONS section 7) and every input in ``[-1, 1]``:
+and slide unit ``sigma = 0.4`` (conventions C6) and every input in ``[-1, 1]``:
 
 ========================  ===================================================================
 metric                    definition (per gait cycle, exact group product ``z = z_a * z_b``)
@@ -104,7 +104,7 @@ class Body:
     ``+hip_angle``, front-left ``pi - hip_angle``, rear-left ``pi + hip_angle``, rear-right
     ``-hip_angle``, so ``alpha = 0`` points the front legs forward-outward (for
     ``hip_angle > 0``) and the hind legs backward-outward.  Swing limits are ``+-swing``.
-    The defaults are the fiducial rigid quadruped (Sec. III-A, CONVENTIONS section 3).
+    The defaults are the fiducial rigid quadruped (Sec. III-A, conventions C2).
 
     Parameters
     ----------
@@ -656,7 +656,7 @@ def metrics(system=None, gait: str = "trot", *, t0: float = T0[0], tpi: float = 
 
     All inputs lie in ``[-1, 1]`` and only inputs whose stance paths fit the swing window
     count.  The per-cycle displacement is the exact SE(2) product ``z = z_a * z_b`` of the
-    two subgaits (CONVENTIONS section 8), in the body frame at the start of the cycle; each
+    two subgaits (conventions C7), in the body frame at the start of the cycle; each
     subgait's stance runs from ``Phi^(u1 t0 + sigma u2)(alpha*)`` to
     ``Phi^(-u1 tpi + sigma u2)(alpha*)`` (paper eq. 13-14).
 

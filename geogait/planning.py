@@ -897,7 +897,7 @@ def reference_path(name, cycles: int | None = None) -> ReferencePath:
     * ``parallel_park`` -- a sideways parking manoeuvre: 2.5 to the right while dipping 0.5
       backward, heading fixed (the body only translates).
 
-    The body's forward axis is +y (CONVENTIONS section 3), so heading along a path of
+    The body's forward axis is +y (conventions C2), so heading along a path of
     direction ``phi`` means ``theta = phi - pi/2``.  Paths that follow their tangent are
     traversed at constant speed; the parking manoeuvre starts and stops smoothly.
 

@@ -98,7 +98,7 @@ class Scenario:
 
         ``z_k`` is the per-cycle displacement of gait ``k`` (for a two-beat gait the group
         product of its subgaits' stance displacements, which replaces the paper's sum,
-        paper eq. 11; CONVENTIONS section 8), so this is where the trajectory ends when it
+        paper eq. 11; conventions C7), so this is where the trajectory ends when it
         starts at the identity.
 
         >>> sc = forward_trot(smoke=True)
@@ -544,8 +544,7 @@ SCENARIOS = {
         Heading control with the sliding inputs (Sec. IV-B, Fig. 6f): the labelled gaits
         4-15 run in sequence, three cycles each. Gaits 4-9 slide the forward trot's stance
         windows in opposite directions (u2_13 = -u2_24) to turn; gaits 10-15 do the same
-        for the right-displacing trot u1 = (-1, 1), with the sign convention of CONVENTIONS
-        section 8.
+        for the right-displacing trot u1 = (-1, 1), with the sign convention of conventions C7.
 
         {inputs}
         """,

@@ -7,8 +7,8 @@ A two-beat gait (trot, bound, pace) has four inputs, ordered as in
 
 the scaling (paper eq. 13) and sliding (paper eq. 14) inputs of its first subgait ``a`` (S13 for the
 trot) and second subgait ``b`` (S24).  Each subgait's displacement depends only on its own
-two inputs, and the cycle's is their group product ``z = z_a * z_b`` (CONVENTIONS
-section 8).  This module exploits that separation twice:
+two inputs, and the cycle's is their group product ``z = z_a * z_b`` (conventions C7).
+This module exploits that separation twice:
 
 * :class:`GaitModel` -- the exact per-cycle displacement ``z(u)`` *and its Jacobian*
   ``dz/du`` (3 x 4), for one input or many, fast enough to be called inside a solver.

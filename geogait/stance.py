@@ -4,7 +4,7 @@ The reduced shape is ``alpha = (alpha_i, alpha_j)``, an array shaped ``(..., 2)`
 Everything here is evaluated vectorised over leading axes and in closed form;
 flows along the level sets of ``F`` live in :mod:`geogait.flows`.
 
-Quantities (paper Sec. II-B to II-D, CONVENTIONS sections 4 to 6):
+Quantities (paper Sec. II-B to II-D, conventions C3 to C5):
 
 * the Pfaffian ``omega = [C_xy J_i ; C_xy J_j]`` (4x5) on ``(xi, alpha_dot)``;
 * the local connection ``A = pinv(omega_g) omega_alpha`` (3x2), ``xi = -A alpha_dot``;
@@ -182,7 +182,7 @@ class StancePair:
     def F(self, alpha) -> np.ndarray:
         r"""Squared distance of the pinned feet, :math:`F = |p_i - p_j|^2`, shape ``(...)``.
 
-        This is the paper's eq. 3 read as the inter-foot distance (CONVENTIONS section 5).
+        This is the paper's eq. 3 read as the inter-foot distance (conventions C4).
 
         >>> import geogait as gg
         >>> float(gg.four_bar().stance(1, 2).F([0.0, 0.0]))
@@ -337,7 +337,7 @@ class StancePair:
         r"""Stratified panel :math:`dz = -A\,\Delta\alpha_F`, rows ``(x, y, theta)``: shape ``(..., 3)``.
 
         This is paper eq. 9.  Moving along ``+DeltaAlpha_F`` for arc length ``ds`` accrues
-        ``dz ds``; moving against it accrues ``-dz ds`` (CONVENTIONS section 6).
+        ``dz ds``; moving against it accrues ``-dz ds`` (conventions C5).
 
         Notes
         -----

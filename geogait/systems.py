@@ -6,7 +6,7 @@ hip frame's x axis).  Its foot sits at
 
 .. math:: p_k = (h_x, h_y) + L_k (\cos(\phi_k + \alpha_k), \sin(\phi_k + \alpha_k)),
 
-with foot-frame orientation :math:`\phi_k + \alpha_k` (CONVENTIONS section 2).
+with foot-frame orientation :math:`\phi_k + \alpha_k` (conventions C1).
 
 Two fiducial systems come ready made: :func:`four_bar` (Sec. II of the paper)
 and :func:`rigid_quadruped` (Sec. III-A).  :func:`sprawled_quadruped` builds any
@@ -288,7 +288,7 @@ def sprawled_quadruped(
 
 @functools.lru_cache(maxsize=None)
 def rigid_quadruped() -> System:
-    """The Sec. III-A fiducial rigid quadruped (CONVENTIONS section 3).
+    """The Sec. III-A fiducial rigid quadruped (conventions C2).
 
     Hips at ``(+-1, +-1)``, hips 2 and 3 rotated by pi so that ``alpha = 0`` points
     every leg laterally outward; legs 1 long; swing limits ``+-pi/2``.

@@ -1,9 +1,9 @@
 """Tests of geogait.audit: the emulated bookkeeping of the reference implementation.
 
-The published readings come from ``../shared/paper/published_values.json`` (an outside
-source: the authors' saved outputs).  The exact side is checked against the library's own
+The published readings come from ``data/published_values.json`` (the authors' saved
+outputs, read to the digits shown; each entry names its paper panel and script figure).  The exact side is checked against the library's own
 exact evaluators, and the emulation against independent integrations and the geometry of
-the world-frame difference (CONVENTIONS section 9).
+the world-frame difference (conventions C8).
 """
 
 from __future__ import annotations

@@ -9,7 +9,8 @@ Chromium through Playwright and fails, naming the page and the problem, on
 * a broken image (``naturalWidth == 0``) or an HTTP error response,
 * a console error or an uncaught JavaScript exception,
 * any request to a host other than 127.0.0.1 (such requests are blocked and reported),
-* a page heavier than the limits of BOOK_STYLE.md ("Light pages"): its own HTML over
+* a page heavier than the page-weight limits set here (the reasons are in CONTRIBUTING.md,
+  "Light pages"): its own HTML over
   :data:`PAGE_HTML_MAX`, or its own resources (HTML, images, posters: everything it loads
   outside the shared theme :data:`SHARED`) over :data:`PAGE_OWN_MAX`; images embedded in
   the HTML as base64 (the old animations);
@@ -62,7 +63,8 @@ SMOKE_BOOK = HTML.is_relative_to(layout.SMOKE.resolve())
 SCREENSHOTS = layout.BUILD / "screenshots"
 WEIGHTS = Path(os.environ.get("GEOGAIT_PAGE_WEIGHTS") or layout.BUILD / "page_weights.md")
 
-#: Weight limits (BOOK_STYLE.md, "Light pages"), in bytes (1 kB = 1000 bytes).
+#: The page-weight limits, in bytes (1 kB = 1000 bytes); this is their one home
+#: (CONTRIBUTING.md, "Light pages", says why).
 PAGE_HTML_MAX = 300_000
 PAGE_OWN_MAX = 1_500_000
 SITE_MAX = 25_000_000
@@ -281,7 +283,7 @@ def page_text_problems(html_dir: Path, rel: str) -> list[str]:
     n64 = len(BASE64_IMAGE.findall(text))
     if n64:
         problems.append(f"{n64} image(s) embedded as base64 in the HTML (animations and "
-                        "figures must be files: BOOK_STYLE.md, Light pages)")
+                        "figures must be files: CONTRIBUTING.md, Light pages)")
     return problems
 
 
@@ -411,7 +413,7 @@ def weigh(html_dir: Path, base: str, rel: str, urls: list[str]) -> dict:
 
 
 def weight_problems(record: dict) -> list[str]:
-    """Weights over the limits of BOOK_STYLE.md."""
+    """Weights over the page-weight limits (:data:`PAGE_HTML_MAX`, :data:`PAGE_OWN_MAX`)."""
     problems = []
     if record["html"] > PAGE_HTML_MAX:
         problems.append(f"page HTML is {record['html'] / 1e3:.0f} kB, over "

@@ -9,7 +9,7 @@ import pytest
 
 from geogait import cli, sweep
 
-# The fiducial forward trot per cycle: CONVENTIONS / README, the exact group product z13 z24.
+# The fiducial forward trot per cycle: the book's conventions (C7), the exact group product z13 z24.
 TROT_FORWARD_Y = 1.734284
 
 

@@ -1,6 +1,6 @@
 """Tests of geogait.gaits: subgaits, two-beat gaits, the fast evaluator and trajectories.
 
-The checks are symmetry properties of the rigid quadruped (CONVENTIONS sections 3, 7, 8),
+The checks are symmetry properties of the rigid quadruped (conventions C2, C6, C7),
 group laws of the composition, and independent cross-checks (ODE baseline, pinned feet,
 circle through the per-cycle positions).  No expected value is copied from the code's output.
 """
@@ -76,7 +76,7 @@ def test_backward_trot_is_inverse_of_forward_trot(trot):
 
 # --------------------------------------------------------------------------- gait defaults
 def test_slide_unit_and_fiducial_path_lengths_are_the_papers():
-    """CONVENTIONS section 7: the slide unit is sigma = 0.4 (the reference implementation's
+    """conventions C6: the slide unit is sigma = 0.4 (the reference implementation's
     (1.5 - 1) t0) and the fiducial path lengths are (t0, tpi) = (0.8, 0.8) (paper Sec. IV)."""
     assert gg.gaits.SIGMA == 0.4
     assert gg.gaits.T0 == (0.8, 0.8)
@@ -188,12 +188,12 @@ def _slide_grid(u1, n=21):
 
 
 # The sign of a slide's rotation, from the published reading ``s13_slide_ztheta``
-# (../shared/paper/published_values.json): the authors' S13 subgait with its flow reversed
+# (data/published_values.json): the authors' S13 subgait with its flow reversed
 # (d = +1) turns by +0.0981 at u2 = +0.5 and by -0.0989 at u2 = -0.5.  Their reversed flow is
-# our u1_13 = -1 with the sign of u2_13 flipped (CONVENTIONS section 8), and flipping u1 gives
+# our u1_13 = -1 with the sign of u2_13 flipped (conventions C7), and flipping u1 gives
 # the group inverse (rotation negated); so in our convention S13 at u1 = +1 turns with the sign
 # of u2, S13 at u1 = -1 against it, and the S24 mirror image (x-mirror: theta -> -theta)
-# the other way round.  The readings carry the authors' bookkeeping (CONVENTIONS 9), about 1e-3.
+# the other way round.  The readings carry the authors' bookkeeping (conventions C8), about 1e-3.
 PUBLISHED_S13_THETA = {0.5: 0.0981, -0.5: -0.0989}
 
 
@@ -219,7 +219,7 @@ def test_forward_trot_slides_rotate_only_off_the_diagonal():
 
 
 def test_right_trot_slides_swap_diagonals():
-    # CONVENTIONS section 8: for u1 = (-1, 1) rotation varies along u2_13 = +u2_24
+    # conventions C7: for u1 = (-1, 1) rotation varies along u2_13 = +u2_24
     A, B, z = _slide_grid((-1.0, 1.0))
     th = z[..., 2]
     assert np.abs(th[np.isclose(A, -B)]).max() < TOL

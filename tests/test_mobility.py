@@ -2,8 +2,8 @@
 
 Expected values come from the library's own evaluators (TwoBeatGait, the fields and the
 anisotropy of geogait.control that the book's chapters 06-07 show), from the ODE baseline,
-from CONVENTIONS (1.734284, 0.488595) and chapter 06 (ratios 443, 29, 10.4), and from
-symmetries of the body; never from the code under test.
+from the trots of chapters 04 and 06 (1.734284, 0.488595), chapter 06 (ratios 443, 29, 10.4),
+and from symmetries of the body; never from the code under test.
 """
 
 from __future__ import annotations

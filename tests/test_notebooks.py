@@ -571,7 +571,7 @@ def test_07_right_trot_diagonals_swap_roles(notebook_numbers):
     n = chapter(notebook_numbers, "07_steering")
     assert n["right_theta_max_anti"] < 1e-10
     lo, hi = n["right_theta_diag_ends"]  # at (-1, -1) and (1, 1)
-    assert lo > 1e-2 and hi < -1e-2  # u1_13 = -1 reverses S13's turn (CONVENTIONS 8)
+    assert lo > 1e-2 and hi < -1e-2  # u1_13 = -1 reverses S13's turn (conventions C7)
     assert min(n["right_x_range"]) > 0  # still displacing to the right everywhere
 
 
@@ -764,8 +764,8 @@ def test_06_fastest_forward_and_right_are_the_forward_and_right_trots(notebook_n
     import geogait as gg
 
     n = chapter(notebook_numbers, "06_anisotropy")
-    assert n["scaling_forward_at"] == [1.0, 1.0]  # CONVENTIONS 7: the fiducial forward trot
-    assert n["scaling_right_at"] == [-1.0, 1.0]  # CONVENTIONS 7: the right-displacing (+x) trot
+    assert n["scaling_forward_at"] == [1.0, 1.0]  # conventions C6: the fiducial forward trot
+    assert n["scaling_right_at"] == [-1.0, 1.0]  # conventions C6: the right-displacing (+x) trot
     assert n["scaling_forward_max"] > 0.1 and n["scaling_right_max"] > 0.1
     # the mirror images reach the same magnitudes (the old |z| arg-max picked them)
     assert n["scaling_forward_max"] == pytest.approx(n["scaling_y_max"], rel=1e-9)

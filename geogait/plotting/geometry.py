@@ -67,7 +67,7 @@ def frame_poses(system, alpha, pose=(0.0, 0.0, 0.0)) -> dict:
     dict
         ``{"g_b": (3,), "g_1b": (3,), "g_1": (3,), ...}``; hip frames ``g_kb`` are
         the hip poses, foot frames ``g_k`` sit at the feet with orientation
-        ``phi_k + alpha_k`` (CONVENTIONS section 2).
+        ``phi_k + alpha_k`` (conventions C1).
 
     Examples
     --------
