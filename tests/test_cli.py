@@ -449,7 +449,7 @@ def test_grid_beyond_the_limit_is_refused_up_front_with_the_limit(capsys, tmp_pa
     refuse_work(monkeypatch)
     code, _, err = run(capsys, "field", "--grid", "100000", "--out", str(tmp_path / "f.csv"))
     assert code == 2 and one_line_error(err) and str(control.MAX_GRID) in err
-    assert control.MAX_GRID == 1001  # stated in the README and in --help
+    assert control.MAX_GRID == 1001  # stated on the API page (book/api.md) and in --help
 
 
 def test_trajectory_beyond_the_sample_limit_is_refused_up_front(capsys, monkeypatch):

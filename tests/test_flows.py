@@ -409,7 +409,7 @@ def test_each_bad_argument_of_the_flows_gets_its_named_error_and_message(k):
 
 
 def test_flow_time_limit_is_inclusive(monkeypatch):
-    assert gg.flows.MAX_FLOW == 400.0  # the README's number
+    assert gg.flows.MAX_FLOW == 400.0  # the number on the API page (book/api.md)
     monkeypatch.setattr(gg.flows, "MAX_FLOW", 2.5)
     np.testing.assert_allclose(_S13.flow([0.2, 0.1], [2.5, -2.5]), _CURVE([2.5, -2.5]),
                                atol=1e-10)

@@ -372,7 +372,7 @@ def _off_level(s, alpha, rel):
 
 @pytest.mark.parametrize("rel", [1e-7, 1e-5, 1e-3, 9.5e-3])
 def test_level_check_rejects_a_shape_off_the_level_by_more_than_the_stated_tolerance(rel):
-    """README and tolerances.LEVEL_TOL state 1e-8 (relative, F >= 1): ends off the start's
+    """book/api.md and tolerances.LEVEL_TOL state 1e-8 (relative, F >= 1): ends off the start's
     level by more are not on one no-slip stance (F = 20.19 vs F = 20 was once accepted)."""
     s = gg.rigid_quadruped().stance(1, 3)
     a0 = np.array([0.1, 0.0])
@@ -402,7 +402,7 @@ def test_level_check_admits_ends_within_the_stated_tolerance(rel):
 
 
 def test_the_stated_level_tolerance():
-    assert gg.tolerances.LEVEL_TOL == 1e-8  # the README's table and tolerances.py say so
+    assert gg.tolerances.LEVEL_TOL == 1e-8  # the API page (book/api.md) and tolerances.py say so
 
 
 @pytest.mark.parametrize("bad", [[np.nan, 0.0], [0.0, -np.inf], [0.0, 0.0, 0.0], 0.5])
