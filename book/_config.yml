@@ -8,7 +8,7 @@
 # locally (a subset of the MathJax of sphinx-mathjax-offline, copied by
 # tools/geogait_sphinx.py; no launch/repository/download buttons, no analytics,
 # no comments): the browser test fails on any request to a host other than
-# 127.0.0.1, and on pages heavier than the limits of BOOK_STYLE.md.
+# 127.0.0.1, and on pages heavier than the limits in CONTRIBUTING.md ("Book pages").
 
 title: "geogait: geometric gait design for sprawled quadrupeds"
 author: the geogait team

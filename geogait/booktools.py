@@ -8,7 +8,7 @@ a chapter's "Run it yourself" section; :func:`audit_table`, :func:`gait_comparis
 :func:`following_table` lay out the planning chapter's (10) tables.  Importing this module imports neither matplotlib nor myst-nb (the
 publisher imports them when it is called).
 
-Recipe for a chapter's animation (shown like a figure; BOOK_STYLE.md, "Light pages")::
+Recipe for a chapter's animation (shown like a figure; CONTRIBUTING.md, "Light pages")::
 
     publish = FigurePublisher(out_dir, "04_")        # once, in the hidden setup cell
     publish.animation(scn.trajectory, "forward_trot", "anim-trot", stances=scn.stances)
@@ -129,7 +129,7 @@ class SavedFiles(list):
     """The paths a publisher wrote (a list); shown as nothing in a notebook.
 
     A cell that ends with ``publish(fig, ...)`` therefore prints no build-machine path
-    into the book (BOOK_STYLE.md, "Thin pages").
+    into the book (CONTRIBUTING.md, "Thin pages").
     """
 
     def _ipython_display_(self):
@@ -265,7 +265,7 @@ def _rerun_version() -> str:
 
 
 def run_it_yourself(recordings=(), *, folder: str = "../recordings", markdown: bool = True):
-    """The body of a chapter's "Run it yourself" section (BOOK_STYLE.md), as Markdown.
+    """The body of a chapter's "Run it yourself" section, as Markdown (CONTRIBUTING.md).
 
     The repository's two commands and, for each recording ``NAME`` of ``recordings``,
     how to replay it (``python -m geogait replay NAME``, or the rerun viewer on the

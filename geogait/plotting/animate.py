@@ -45,7 +45,7 @@ __all__ = [
 
 # ------------------------------------------------------------------ light videos (the book)
 
-#: The book's lower bound on frames per gait cycle (BOOK_STYLE.md, "Light pages").
+#: The book's lower bound on frames per gait cycle (CONTRIBUTING.md, "Light pages").
 MIN_FRAMES_PER_CYCLE = 12
 _TWO_PI = 2.0 * np.pi
 _PATH_COLOR = "tab:green"
