@@ -232,17 +232,17 @@ def ci(session: nox.Session) -> None:
 #: cover the same code). mutmut first records which of these tests call which function,
 #: then runs, for each mutant, only the tests that call the mutated function.
 MUTATION_TESTS = {
-    "se2": ["tests/test_se2.py"],
-    "stance": ["tests/test_stance.py"],
-    "flows": ["tests/test_flows.py"],
+    "mechanics.se2": ["tests/test_se2.py"],
+    "mechanics.stance": ["tests/test_stance.py"],
+    "mechanics.flows": ["tests/test_flows.py"],
     # the three ODE-baseline comparisons over many gaits take 80 s of the file's 125 s; the
     # ODE path stays covered by test_stance_pose_matches_ode_integration_mid_stance,
     # test_sum_approximation_is_exact_without_rotation_only and the sequence test
-    "gaits": ["tests/test_gaits.py", "--deselect",
+    "gaits.subgaits": ["tests/test_gaits.py", "--deselect",
               "tests/test_gaits.py::test_fast_evaluator_equals_ode_baseline_on_random_trots",
               "--deselect",
               "tests/test_gaits.py::test_fast_evaluator_equals_ode_baseline_for_bound_and_pace"],
-    "control": ["tests/test_control.py"],
+    "gaits.control": ["tests/test_control.py"],
     "_io": ["tests/test_io.py"],
 }
 #: Hypothesis examples per property test during mutation testing (50 in the test suite).
@@ -251,6 +251,11 @@ MUTATION_HYPOTHESIS_EXAMPLES = "10"
 #: (1, 3) or a timeout (the mutant made the tests hang: 24, 36, 152, 255, -24).
 MUTANT_KILLED = {1, 3, 24, 36, 152, 255, -24}
 MUTANT_SURVIVED = {0}
+
+
+def _module_path(module: str) -> str:
+    """``"mechanics.se2"`` -> ``"mechanics/se2.py"`` (the file under geogait/)."""
+    return module.replace(".", "/") + ".py"
 
 
 def _mutation_project(module: str) -> Path:
@@ -266,7 +271,7 @@ def _mutation_project(module: str) -> Path:
             shutil.copy2(layout.ROOT / test, root / test)
     config = {
         "source_paths": ["geogait"],
-        "only_mutate": [f"geogait/{module}.py"],
+        "only_mutate": [f"geogait/{_module_path(module)}"],
         "also_copy": ["data"],
         "pytest_add_cli_args": ["-p", "no:cacheprovider", "-q"],
         "pytest_add_cli_args_test_selection": MUTATION_TESTS[module],
@@ -282,7 +287,7 @@ def _mutation_project(module: str) -> Path:
 
 def _mutant_results(root: Path, module: str) -> dict:
     """mutant name -> mutmut exit code (None: not run), from mutmut's .meta file."""
-    meta = root / "mutants" / "geogait" / f"{module}.py.meta"
+    meta = root / "mutants" / "geogait" / f"{_module_path(module)}.meta"
     return json.loads(meta.read_text())["exit_code_by_key"] if meta.exists() else {}
 
 
@@ -290,7 +295,8 @@ def _mutant_results(root: Path, module: str) -> dict:
 def mutation(session: nox.Session) -> None:
     """Mutation testing of the pure modules with mutmut, one module at a time, at nice 19.
 
-    Arguments after ``--``: module names (default: se2 stance flows gaits control _io),
+    Arguments after ``--``: module names under geogait/, dotted (default: every key of
+    :data:`MUTATION_TESTS`, such as ``mechanics.se2``),
     ``--sample N`` to test a seeded random sample of N of each module's mutants instead of
     all of them (``--seed S``, default 11: the same sample every time), ``--jobs J``
     parallel mutants (default 2). Each module runs in a scratch copy of the project under
@@ -342,7 +348,7 @@ def mutation(session: nox.Session) -> None:
         diffs = subprocess.run([sys.executable, "-c", show, *survived], cwd=root, env=env,
                                capture_output=True, text=True).stdout
         (root / "report.md").write_text(
-            f"# mutmut on geogait/{module}.py\n\n"
+            f"# mutmut on geogait/{_module_path(module)}\n\n"
             f"tests: {' '.join(MUTATION_TESTS[module])}\n"
             f"mutants: {len(results)}; tested: {len(tested)}"
             + (f" (seeded sample, seed {opts['--seed']})" if names else " (all)") + "\n"

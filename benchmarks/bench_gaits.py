@@ -40,8 +40,8 @@ import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 import geogait as gg  # noqa: E402
-from geogait import se2  # noqa: E402
-from geogait.gaits import SIGMA, T0, default_reference  # noqa: E402
+from geogait.mechanics import se2  # noqa: E402
+from geogait.gaits.subgaits import SIGMA, T0, default_reference  # noqa: E402
 
 ROT_CW = np.array([[0.0, 1.0], [-1.0, 0.0]])  # grad F rotated clockwise by 90 degrees
 #: ``rtol = atol`` of the baseline and of the reference solves.
@@ -133,10 +133,10 @@ def run(n_fast=40401, n_base=50, grid=201, seed=12345):
     # scaling field: cold (fresh system, includes the build) and warm (level curves cached)
     quad2 = gg.sprawled_quadruped()
     t = time.perf_counter()
-    gg.control.scaling_field("trot", grid=grid, system=quad2)
+    gg.gaits.control.scaling_field("trot", grid=grid, system=quad2)
     t_field_cold = time.perf_counter() - t
     t_field_warm, field = best_of(
-        lambda: gg.control.scaling_field("trot", grid=grid, system=quad2), 3)
+        lambda: gg.gaits.control.scaling_field("trot", grid=grid, system=quad2), 3)
 
     thr_fast_eval = n_fast / t_fast
     thr_fast = n_fast / (t_fast + t_build)

@@ -13,7 +13,7 @@ In one process this script measures
   charged for as many gaits as the fast search evaluates (counted); both as ratios to fast;
 * the largest difference between the fast and the library metrics (accuracy);
 * **the sweep**: a sample grid of one gait (every fifth value of each ratio, all five hip
-  angles: 405 cells) through :func:`geogait.sweep.sweep` on a
+  angles: 405 cells) through :func:`geogait.mobility.sweep.sweep` on a
   ``LocalCluster`` with one worker, then with two, each from an empty cache, in the same
   run: throughput in cells per second (steady state, first to last finished cell, and
   overall including the cluster start), and the parallel efficiency
@@ -21,7 +21,7 @@ In one process this script measures
 * the estimated wall time of the full 41 x 41 x 5 sweep of one gait on two workers:
   ``8405`` cells at the two-worker steady-state throughput plus the cluster start; and, since
   other work on a shared machine slows the wall clock, the same from the cells' own CPU
-  seconds (recorded by :func:`geogait.sweep.run_cell`): ``8405 * mean CPU / 2`` plus the
+  seconds (recorded by :func:`geogait.mobility.sweep.run_cell`): ``8405 * mean CPU / 2`` plus the
   start; and from the one-body time (the fastest of ``--repeat`` runs per body, the least
   disturbed by other processes) plus the Dask overhead per cell measured on one worker:
   the time on two otherwise idle cores.
@@ -51,8 +51,8 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import geogait as gg  # noqa: E402
-from geogait import mobility as mb  # noqa: E402
-from geogait import sweep as sw  # noqa: E402
+from geogait.mobility import metrics as mb  # noqa: E402
+from geogait.mobility import sweep as sw  # noqa: E402
 
 FULL_CELLS = 41 * 41 * 5
 

@@ -6,14 +6,14 @@ in-process baseline and reported as a ratio:
 
 * **schedule lookup** (vectorised, per query) vs the exact fast evaluator
   :func:`geogait.cycle_displacement` on the same queries;
-* **inverse design** (:func:`geogait.planning.inverse`, median per target, exact to 1e-10 on
+* **inverse design** (:func:`geogait.design.planning.inverse`, median per target, exact to 1e-10 on
   the fast evaluator) vs ``scipy.optimize.least_squares`` from a fixed start
   ``u = (0.5, 0.5, 0, 0)`` on the exact evaluator (one ``cycle_displacement`` call per
   residual, finite-difference Jacobian, no schedule, no effort rule);
 * **planning** (one receding-horizon cycle of the closed-loop figure-eight against the
   schedule, median per cycle) vs the same planner with the baseline inverse design;
-* **201 x 201 scaling field**, warm: :func:`geogait.schedule.separable_field` (2 x 201 subgait
-  evaluations and one group product per point) and :func:`geogait.control.scaling_field`
+* **201 x 201 scaling field**, warm: :func:`geogait.design.schedule.separable_field` (2 x 201 subgait
+  evaluations and one group product per point) and :func:`geogait.gaits.control.scaling_field`
   (which calls it) vs both subgaits evaluated at every grid point
   (:func:`geogait.cycle_displacement` on the grid, what ``scaling_field`` did before).
 
@@ -51,9 +51,9 @@ import numpy as np  # noqa: E402
 from scipy.optimize import least_squares  # noqa: E402
 
 import geogait as gg  # noqa: E402
-from geogait import planning as pl  # noqa: E402
-from geogait import se2  # noqa: E402
-from geogait.schedule import Schedule, separable_field  # noqa: E402
+from geogait.design import planning as pl  # noqa: E402
+from geogait.mechanics import se2  # noqa: E402
+from geogait.design.schedule import Schedule, separable_field  # noqa: E402
 
 
 #: Each target (and each planning cycle) is timed this many times; the least time counts.
@@ -215,7 +215,7 @@ def field_speed(grid, repeat):
     separable_field("trot", grid=grid)  # warm the level curves
     per_point_field(5)
     w, c, f = best_of(lambda: separable_field("trot", grid=grid), repeat)
-    cw, cc, h = best_of(lambda: gg.control.scaling_field("trot", grid=grid), repeat)
+    cw, cc, h = best_of(lambda: gg.gaits.control.scaling_field("trot", grid=grid), repeat)
     bw, bc, z = best_of(lambda: per_point_field(grid), max(1, repeat // 3))
     return {"grid": grid, "warm_ms_wall": 1e3 * w, "warm_ms_cpu": 1e3 * c,
             "control_warm_ms_wall": 1e3 * cw, "control_warm_ms_cpu": 1e3 * cc,

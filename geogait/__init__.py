@@ -3,13 +3,26 @@
 A reference implementation of Prasad, Hatton and Jayaram, "Geometrically
 modulable gait design for quadrupeds" (IEEE RA-L 2024, arXiv 2308.14357).
 
+The subpackages, from the bottom layer up (a module imports only from its own layer
+and those below; ``tests/test_layers.py`` holds the rule):
+
+* :mod:`geogait.mechanics` -- SE(2), leg modules and systems, stance pairs, flows and
+  level curves of F;
+* :mod:`geogait.gaits` -- subgaits and two-beat gaits, displacement fields, labelled gaits;
+* :mod:`geogait.design`, :mod:`geogait.mobility`, :mod:`geogait.audit` -- gain
+  schedules, inverse design and path following; what a body can do; the published numbers;
+* :mod:`geogait.output` -- scene geometry, scenarios and rerun recordings;
+* :mod:`geogait.plotting` -- the book's figures; :mod:`geogait.book` -- the notebooks'
+  helpers; :mod:`geogait.cli` -- ``python -m geogait``.
+
 >>> import geogait as gg
 >>> quad = gg.rigid_quadruped()
 >>> quad.stance(1, 3).name
 'S13'
 """
 
-from . import control, errors, flows, gaits, se2, stance, systems, tolerances
+from . import errors, gaits, mechanics, tolerances
+from ._version import __version__
 from .errors import (
     DataFileError,
     GeogaitError,
@@ -24,8 +37,7 @@ from .errors import (
     UnknownNameError,
     UnreachableError,
 )
-from .flows import LevelCurve, flow, integrate_stance, reference_point
-from .gaits import (
+from .gaits.subgaits import (
     GAIT_PAIRS,
     Subgait,
     Trajectory,
@@ -37,14 +49,14 @@ from .gaits import (
     subgait_trajectory,
     turning_radius,
 )
-from .stance import CriticalPoint, StancePair
-from .systems import Leg, System, four_bar, rigid_quadruped, sprawled_quadruped
+from .mechanics import se2
+from .mechanics.flows import LevelCurve, flow, integrate_stance, reference_point
+from .mechanics.stance import CriticalPoint, StancePair
+from .mechanics.systems import Leg, System, four_bar, rigid_quadruped, sprawled_quadruped
 
-__version__ = "0.1.0"
-
-#: Submodules that pull in matplotlib or rerun, imported on first use so that
-#: ``import geogait`` stays light (``gg.plotting``, ``gg.recording``, ...).
-_LAZY = {"plotting", "recording", "scenarios", "booktools", "cli", "audit", "schedule", "planning"}
+#: Subpackages that pull in matplotlib, rerun, Dask or scipy's solvers, imported on first
+#: use so that ``import geogait`` stays light (``gg.plotting``, ``gg.output``, ...).
+_LAZY = {"design", "mobility", "audit", "output", "plotting", "book", "cli"}
 
 
 def __getattr__(name):
@@ -54,8 +66,9 @@ def __getattr__(name):
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
+
 __all__ = [
-    "control", "errors", "flows", "gaits", "se2", "stance", "systems", "tolerances",
+    "errors", "gaits", "mechanics", "se2", "tolerances",
     "GeogaitError", "ShapeInputError", "UnknownLegError", "UnknownNameError", "SwingLimitError",
     "SingularShapeError", "LevelSetError", "InputRangeError", "RecordingError", "DataFileError",
     "UnreachableError",

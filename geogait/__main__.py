@@ -1,9 +1,9 @@
-"""Entry point of ``python -m geogait`` (see :mod:`geogait.cli`)."""
+"""Entry point of ``python -m geogait`` (see :mod:`geogait.cli.main`)."""
 
 import sys
 
 try:
-    from .cli import main
+    from geogait.cli.main import main
 except KeyboardInterrupt:  # Ctrl-C while importing: one line, as for any interruption
     sys.stderr.write("geogait: error: interrupted (Ctrl-C); no partial file was left\n")
     sys.exit(130)

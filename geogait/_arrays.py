@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InputRangeError, ShapeInputError
+from geogait.errors import InputRangeError, ShapeInputError
 
 #: numpy dtype kinds accepted as real numbers: signed, unsigned ints and floats (not bool,
 #: complex, str, bytes or object).

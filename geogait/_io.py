@@ -25,7 +25,7 @@ import secrets
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import OutputPathError
+from geogait.errors import OutputPathError
 
 __all__ = ["atomic_paths", "atomic_write", "check_out_path", "partial_name",
            "remove_stale_partials", "PARTIAL_SUFFIX"]

@@ -47,14 +47,14 @@ SINGULAR_TOL = 1e-9
 NEAR_SINGULAR = 1e-6
 
 #: Largest relative mismatch ``|F_a - F_b| / max(1, |F_a|)`` of two shapes that share a
-#: level set (a no-slip stance keeps F constant).  Shapes from :func:`geogait.flows.flow`
+#: level set (a no-slip stance keeps F constant).  Shapes from :func:`geogait.mechanics.flows.flow`
 #: are projected onto their level and agree to rounding (about 1e-16); the looser bound
 #: admits end shapes a user rounded or computed independently (an ODE solution accurate to
 #: 1e-9, say), while a shape off the level by a visible amount is still rejected.
 LEVEL_TOL = 1e-8
 
 #: Relative F error ``|F - F0| / max(1, |F0|)`` within which a *computed* shape (a saddle
-#: from :meth:`~geogait.stance.StancePair.critical_points`, a Newton projection onto a
+#: from :meth:`~geogait.mechanics.stance.StancePair.critical_points`, a Newton projection onto a
 #: requested level) counts as lying on the level ``F0``.  Both come out accurate to rounding
 #: (about 1e-15).  Tighter than :data:`LEVEL_TOL`: a level slightly off a saddle's F is a
 #: regular curve that passes the saddle by, and must not get the saddle's stopping events.

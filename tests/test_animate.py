@@ -1,5 +1,5 @@
 """Tests of the book's light animations (geogait.plotting.animate.render_video) and of the
-publisher entry point (geogait.booktools.FigurePublisher.animation).
+publisher entry point (geogait.book.tools.FigurePublisher.animation).
 
 The videos are decoded again with ffmpeg (through imageio-ffmpeg's reader, independent of
 the writer's pipe) to check what a reader's browser gets: the frame count, the size, the
@@ -17,7 +17,7 @@ import pytest
 from PIL import Image
 
 import geogait as gg
-from geogait import booktools
+from geogait.book import tools as booktools
 from geogait.errors import InputRangeError, ShapeInputError
 from geogait.plotting import STANCE_COLOR, SWING_COLOR, animate
 
@@ -79,7 +79,7 @@ def test_frame_schedule_refuses_more_frames_than_samples(trot):
 
 
 def test_frame_schedule_counts_whole_cycles_of_a_composite():
-    sc = gg.scenarios.get("speed_control", smoke=True)  # 3 gaits x 5 cycles
+    sc = gg.output.scenarios.get("speed_control", smoke=True)  # 3 gaits x 5 cycles
     idx = animate.frame_schedule(sc.trajectory, 12)
     assert len(idx) == 15 * 12 + 1
     assert animate.MIN_FRAMES_PER_CYCLE == 12

@@ -1,4 +1,4 @@
-"""Tests of geogait.audit: the emulated bookkeeping of the reference implementation.
+"""Tests of geogait.audit.emulation: the emulated bookkeeping of the reference implementation.
 
 The published readings come from ``data/published_values.json`` (the authors' saved
 outputs, read to the digits shown; each entry names its paper panel and script figure).  The exact side is checked against the library's own
@@ -16,7 +16,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import geogait as gg
-from geogait import audit, control, se2
+from geogait.audit import emulation as audit
+from geogait.gaits import control
+from geogait.mechanics import se2
 
 QUAD = gg.rigid_quadruped()
 S13, S24 = QUAD.stance(1, 3), QUAD.stance(2, 4)

@@ -20,7 +20,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import geogait as gg
-from geogait import cli, control, flows, gaits, se2
+from geogait.cli import main as cli
+from geogait.gaits import control
+from geogait.mechanics import flows
+from geogait.gaits import subgaits as gaits
+from geogait.mechanics import se2
 
 NAN, INF = float("nan"), float("inf")
 QUAD = gg.rigid_quadruped()
@@ -52,7 +56,7 @@ CASES = {
     "level_set with two start shapes": (lambda: S13.level_set([[0.1, 0.2], [0.3, 0.1]]),
                                         gg.ShapeInputError),
     "load_gaits on a folder": (lambda: control.load_gaits(control.DATA_DIR), gg.DataFileError),
-    "check_recording(None)": (lambda: gg.recording.check_recording(None), gg.ShapeInputError),
+    "check_recording(None)": (lambda: gg.output.recording.check_recording(None), gg.ShapeInputError),
     "net_displacement(cycles=2.5)": (lambda: TROT.net_displacement(cycles=2.5),
                                      gg.ShapeInputError),
     "se2.power(g, 2.5)": (lambda: se2.power([1.0, 0.0, 0.0], 2.5), gg.ShapeInputError),

@@ -1,4 +1,4 @@
-"""Tests of geogait.booktools: the numbers files and the reproduction audit's tables."""
+"""Tests of geogait.book.tools: the numbers files and the reproduction audit's tables."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import audit, booktools
+from geogait.audit import emulation as audit
+from geogait.book import tools as booktools
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Tests of the command line (geogait.cli, python -m geogait)."""
+"""Tests of the command line (geogait.cli.main, python -m geogait)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,11 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import audit, cli, control, se2
+from geogait.audit import emulation as audit
+from geogait.cli import common
+from geogait.cli import main as cli
+from geogait.gaits import control
+from geogait.mechanics import se2
 
 
 def run(capsys, *argv):
@@ -148,7 +152,7 @@ def test_field_npz_has_arrays_and_metadata(capsys, tmp_path):
         np.testing.assert_allclose(d["z"], f.z, atol=1e-15)
     assert meta["geogait_version"] == gg.__version__
     assert meta["subspace"] == "sliding" and meta["fixed"] == [-1.0, 1.0] and meta["grid"] == 4
-    assert meta["sigma"] == gg.gaits.SIGMA
+    assert meta["sigma"] == gg.gaits.subgaits.SIGMA
 
 
 def test_field_rejects_the_wrong_fixed_input(capsys, tmp_path):
@@ -199,8 +203,8 @@ def test_trajectory_to_stdout(capsys):
 
 
 def test_parse_labels_accepts_ranges_and_lists():
-    assert cli.parse_labels("4-6,9") == [4, 5, 6, 9]
-    assert cli.parse_labels("7") == [7]
+    assert common.parse_labels("4-6,9") == [4, 5, 6, 9]
+    assert common.parse_labels("7") == [7]
 
 
 # --------------------------------------------------------------------------- gaits
@@ -428,9 +432,9 @@ def test_sigint_to_a_real_process_gives_one_line_and_no_partial_file(repo_root, 
 
 INTERRUPT_IMPORT = """
 import runpy, sys
-class Interrupt:  # Ctrl-C arriving while geogait.cli is being imported
+class Interrupt:  # Ctrl-C arriving while geogait.cli.main is being imported
     def find_spec(self, name, path=None, target=None):
-        if name == "geogait.cli":
+        if name == "geogait.cli.main":
             raise KeyboardInterrupt
 sys.meta_path.insert(0, Interrupt())
 sys.argv = ["geogait", "gaits"]
@@ -455,9 +459,9 @@ def test_grid_beyond_the_limit_is_refused_up_front_with_the_limit(capsys, tmp_pa
 def test_trajectory_beyond_the_sample_limit_is_refused_up_front(capsys, monkeypatch):
     refuse_work(monkeypatch)
     code, _, err = run(capsys, "trajectory", "--cycles", "1000000000")
-    assert code == 2 and one_line_error(err) and str(gg.gaits.MAX_SAMPLES) in err
+    assert code == 2 and one_line_error(err) and str(gg.gaits.subgaits.MAX_SAMPLES) in err
     code, _, err = run(capsys, "trajectory", "--labels", "1-1000000000")
-    assert code == 2 and one_line_error(err) and str(cli.MAX_LABELS) in err
+    assert code == 2 and one_line_error(err) and str(common.MAX_LABELS) in err
 
 
 @pytest.mark.parametrize("text", ["-1e-1", "-1E-1", "-.5", "-5e-1", "-0.", "-1.", "-1", "-0",
@@ -515,7 +519,7 @@ def test_written_files_follow_the_umask(capsys, tmp_path, umask):
 
 def test_help_states_the_exit_codes(capsys):
     code, out, _ = run(capsys, "--help")
-    assert code == 0 and " ".join(cli.EXIT_CODES.split()) in " ".join(out.split())
+    assert code == 0 and " ".join(common.EXIT_CODES.split()) in " ".join(out.split())
 
 
 def test_out_of_range_error_names_the_value(capsys):

@@ -1,4 +1,4 @@
-"""Tests of the planning commands: ``schedule``, ``inverse`` and ``follow`` (geogait.cli_planning).
+"""Tests of the planning commands: ``schedule``, ``inverse`` and ``follow`` (geogait.cli.planning).
 
 Every command runs in-process through ``geogait.cli.main`` (the one error path), and once in
 a real ``python -m geogait`` process.  Library results are checked with evaluators other than
@@ -16,8 +16,11 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import cli, planning, recording, se2
-from geogait.schedule import Schedule
+from geogait.cli import main as cli
+from geogait.design import planning
+from geogait.output import recording
+from geogait.mechanics import se2
+from geogait.design.schedule import Schedule
 
 
 def run(capsys, *argv):

@@ -1,4 +1,4 @@
-"""Tests of the ``mobility`` and ``sweep`` sub-commands (geogait.cli_mobility)."""
+"""Tests of the ``mobility`` and ``sweep`` sub-commands (geogait.cli.mobility)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ import math
 
 import pytest
 
-from geogait import cli, sweep
+from geogait.cli import main as cli
+from geogait.mobility import sweep
 
 # The fiducial forward trot per cycle: the book's conventions (C7), the exact group product z13 z24.
 TROT_FORWARD_Y = 1.734284

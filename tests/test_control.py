@@ -1,4 +1,4 @@
-"""Tests of geogait.control: displacement fields, gain families and the labelled gaits file."""
+"""Tests of geogait.gaits.control: displacement fields, gain families and the labelled gaits file."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import control, se2
+from geogait.gaits import control
+from geogait.mechanics import se2
 
 
 # --------------------------------------------------------------------------- fields
@@ -383,7 +384,7 @@ def test_cli_with_a_bad_gaits_file_exits_2_with_one_line_and_does_not_hang(
     data = BAD_GAIT_FILES[case]
     (tmp_path / "gaits.json").write_bytes(data if isinstance(data, bytes) else data.encode())
     monkeypatch.setattr(control, "DATA_DIR", tmp_path)
-    code = gg.cli.main(argv)
+    code = gg.cli.main.main(argv)
     out = capsys.readouterr()
     assert code == 2 and out.out == ""
     assert out.err.count("\n") == 1 and out.err.startswith("geogait: error: gait")
@@ -399,7 +400,7 @@ def test_fields_gains_and_records_refuse_work_beyond_their_stated_limits():
     with pytest.raises(gg.InputRangeError, match=str(control.MAX_DIRECTIONS)):
         control.direction_gains(0.5, n=control.MAX_DIRECTIONS + 1)
     with pytest.raises(gg.InputRangeError, match="limit"):
-        control.labelled_run([4], n_per_cycle=gg.gaits.MAX_SAMPLES)
+        control.labelled_run([4], n_per_cycle=gg.gaits.subgaits.MAX_SAMPLES)
 
 
 @pytest.mark.parametrize("call", [
@@ -450,7 +451,7 @@ def test_fast_scaling_field_equals_the_per_point_evaluator_to_1e_12(gait, u2):
     pairs = gg.GAIT_PAIRS[gait]
     quad = gg.rigid_quadruped()
     stances = [quad.stance(*p) for p in pairs]
-    refs = gg.gaits.default_reference(gait, stances)
+    refs = gg.gaits.subgaits.default_reference(gait, stances)
     za, zb = (gg.subgait_displacement(st, a, u1, v) for st, a, u1, v in
               zip(stances, refs, (A, B), u2))
     z = gg.cycle_displacement(gait, A, B, *u2)
@@ -616,7 +617,7 @@ def test_scaling_field_with_other_flow_times_matches_the_per_point_evaluator(kw)
 
 
 def test_an_in_range_scaling_field_is_the_separable_one_bit_for_bit():
-    from geogait.schedule import separable_field
+    from geogait.design.schedule import separable_field
 
     g = np.linspace(-1.0, 1.0, 7)
     f = control.scaling_field(grid=g, u2=(0.5, -0.5))

@@ -1,7 +1,7 @@
-"""Tests of geogait.mobility (metrics of one body and one gait) and geogait._fastcurve.
+"""Tests of geogait.mobility.metrics (metrics of one body and one gait) and geogait.mechanics.walk.
 
 Expected values come from the library's own evaluators (TwoBeatGait, the fields and the
-anisotropy of geogait.control that the book's chapters 06-07 show), from the ODE baseline,
+anisotropy of geogait.gaits.control that the book's chapters 06-07 show), from the ODE baseline,
 from the trots of chapters 04 and 06 (1.734284, 0.488595), chapter 06 (ratios 443, 29, 10.4),
 and from symmetries of the body; never from the code under test.
 """
@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import _fastcurve as fc
-from geogait import mobility as mb
-from geogait.gaits import REFERENCE_NEAR
+from geogait.mechanics import walk as fc
+from geogait.mobility import metrics as mb
+from geogait.gaits.subgaits import REFERENCE_NEAR
 
 BODIES = [mb.Body(1.0, 1.5, 0.0), mb.Body(0.7, 0.6, 0.3), mb.Body(1.8, 2.0, -0.4),
           mb.Body(0.5, 0.5, 0.5)]
@@ -79,7 +79,7 @@ def test_fiducial_trot_speeds_match_the_library_gaits(trot):
 
 
 def test_fiducial_trot_speeds_bound_a_dense_library_field(trot):
-    f = gg.control.scaling_field("trot", grid=201)
+    f = gg.gaits.control.scaling_field("trot", grid=201)
     assert f.z[..., 1].max() <= trot.forward + 1e-12
     assert -f.z[..., 1].min() <= trot.backward + 1e-12
     assert f.z[..., 0].max() <= trot.right + 1e-12
@@ -89,7 +89,7 @@ def test_fiducial_trot_speeds_bound_a_dense_library_field(trot):
 def test_fiducial_anisotropy_is_chapter_06s(trot):
     assert trot.radii == (0.1, 0.4, 0.7)
     for a, r, y, x in zip(trot.radii, trot.anisotropy, trot.max_abs_y, trot.max_abs_x):
-        ref = gg.control.anisotropy("trot", a=a, n=360)
+        ref = gg.gaits.control.anisotropy("trot", a=a, n=360)
         assert r == pytest.approx(ref["ratio"], rel=1e-8)
         assert y == pytest.approx(ref["max_abs_y"], rel=1e-9)
         assert x == pytest.approx(ref["max_abs_x"], rel=1e-8)
@@ -98,7 +98,7 @@ def test_fiducial_anisotropy_is_chapter_06s(trot):
 
 
 def test_fiducial_steering_matches_the_sliding_field_and_the_ode(trot):
-    f = gg.control.sliding_field("trot", u1=(1, 1), grid=201)
+    f = gg.gaits.control.sliding_field("trot", u1=(1, 1), grid=201)
     assert trot.steer_left == pytest.approx(f.z[..., 2].max(), abs=1e-10)
     assert trot.steer_right == pytest.approx(-f.z[..., 2].min(), abs=1e-10)
     assert trot.steering_authority == max(trot.steer_left, trot.steer_right)
@@ -109,7 +109,7 @@ def test_fiducial_steering_matches_the_sliding_field_and_the_ode(trot):
 
 
 def test_fiducial_turning_radius_is_the_tightest_on_the_sliding_square(trot):
-    f = gg.control.sliding_field("trot", u1=(1, 1), grid=101)
+    f = gg.gaits.control.sliding_field("trot", u1=(1, 1), grid=101)
     r = np.abs(gg.turning_radius(f.z))
     assert abs(trot.turning_radius) <= r.min() + 1e-12
     z = gg.TwoBeatGait("trot", u2=trot.turning_radius_u2).net_displacement()
@@ -131,7 +131,7 @@ def test_fiducial_bound_speeds_match_the_library(bound):
     fwd = gg.TwoBeatGait("bound", u1=(1, 1)).net_displacement()
     assert bound.forward == pytest.approx(fwd[1], abs=1e-10)
     assert bound.alpha_star == ((-0.5, -0.5), (0.5, 0.5))     # REFERENCE_NEAR's shapes
-    f = gg.control.scaling_field("bound", grid=101)
+    f = gg.gaits.control.scaling_field("bound", grid=101)
     assert f.z[..., 0].max() <= bound.right + 1e-12
 
 
@@ -216,7 +216,7 @@ def test_fast_subgait_matches_the_ode_on_a_longer_hind_leg_body():
     ev = mb.GaitEvaluator(mb.Body(1.0, 1.5, 0.2).system(), "trot")
     st, a_star = ev.stances[0], ev.alpha_star[0]
     z = ev.subgait(0, 0.7, -0.5)[0]
-    s0, spi = gg.gaits.stance_arc(0.7, -0.5)
+    s0, spi = gg.gaits.subgaits.stance_arc(0.7, -0.5)
     a0 = gg.flow(st, a_star, s0)
     assert np.abs(z - gg.integrate_stance(st, a0, spi - s0)[1]).max() < 1e-9
 

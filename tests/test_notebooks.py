@@ -113,7 +113,7 @@ def notebook_numbers(notebook_run) -> dict[str, dict]:
 def chapter(notebook_numbers: dict[str, dict], name: str) -> dict:
     """Numbers of chapter ``name``; skips the test if that notebook does not exist yet.
 
-    A file in the ``geogait.booktools.write_numbers`` layout
+    A file in the ``geogait.book.tools.write_numbers`` layout
     (``{"chapter": ..., "geogait_version": ..., "numbers": {...}}``) gives its inner
     ``"numbers"`` mapping; any other JSON object is returned as it is.
     """
@@ -294,7 +294,7 @@ def test_02_paper_orientation_gives_the_group_inverse(notebook_numbers):
     """The paper's "+" example (the same arc run along DeltaAlpha_F) moves the body by z^-1."""
     import numpy as np
 
-    from geogait import se2
+    from geogait.mechanics import se2
 
     n = _ch(notebook_numbers, "02_f_contours")
     z, zp = np.array(n["z_closed_form"]), np.array(n["z_paper_orientation"])
@@ -438,7 +438,7 @@ def test_04_closed_form_matches_ode(notebook_numbers):
 def test_04_five_cycle_pose_is_the_group_power(notebook_numbers):
     import numpy as np
 
-    from geogait import se2
+    from geogait.mechanics import se2
 
     n = _nums(notebook_numbers, "04_trot")
     want = se2.power(np.array(n["z"]), n["cycles"])
@@ -616,7 +616,7 @@ def test_07_composite_turns_cancel(notebook_numbers):
 
 
 def test_08_audit_covers_every_published_reading(notebook_numbers):
-    from geogait import audit
+    from geogait.audit import emulation as audit
 
     n = chapter(notebook_numbers, "08_reproduction_audit")
     published = audit.load_published()
@@ -630,7 +630,8 @@ def test_08_exact_column_is_what_the_library_computes_independently(notebook_num
     import numpy as np
 
     import geogait as gg
-    from geogait import control, se2
+    from geogait.gaits import control
+    from geogait.mechanics import se2
 
     rows = {r["id"]: r for r in chapter(notebook_numbers, "08_reproduction_audit")["audit"]}
     traj, _ = control.labelled_run(range(4, 16), n_per_cycle=4)  # a sampled trajectory
@@ -716,7 +717,7 @@ def test_08_slide_curve_symmetries(notebook_numbers):
 
 
 def test_08_unexplained_numbers_are_those_off_by_more_than_the_last_digit(notebook_numbers):
-    from geogait import audit
+    from geogait.audit import emulation as audit
 
     n = chapter(notebook_numbers, "08_reproduction_audit")
     missed = n["unexplained"]
@@ -781,7 +782,7 @@ def test_06_speed_control_is_one_run_that_speeds_up_every_five_cycles(notebook_n
     import numpy as np
 
     import geogait as gg
-    from geogait import se2
+    from geogait.mechanics import se2
 
     n = chapter(notebook_numbers, "06_anisotropy")
     assert n["speed_run_cycles"] == [5, 5, 5]
@@ -1005,7 +1006,7 @@ def test_10_figures_animation_and_recording(notebook_run, notebook_numbers):
     assert video.stat().st_size > 1000 and video.read_bytes()[4:8] == b"ftyp"
     frames = (n["anim_last_cycle"] - n["anim_first_cycle"] + 1) * 12 + 1
     assert n["anim_frames"] == frames  # 12 frames per gait cycle
-    from geogait import recording
+    from geogait.output import recording
 
     info = recording.check_recording(notebook_run.build / "recordings" / "figure8_closed_loop.rrd")
     assert "/world/reference/path" in info["entities"]

@@ -1,4 +1,4 @@
-"""Tests of geogait.planning: inverse design, the reachable set, reference paths, path following.
+"""Tests of geogait.design.planning: inverse design, the reachable set, reference paths, path following.
 
 Forward is always the library's fast evaluator (``cycle_displacement``).  The effort rule is
 checked against the forward input itself (it lies on the family), against the family traced
@@ -13,8 +13,8 @@ import pytest
 from scipy.optimize import least_squares
 
 import geogait as gg
-from geogait import planning as pl
-from geogait import se2
+from geogait.design import planning as pl
+from geogait.mechanics import se2
 
 
 @pytest.fixture(scope="module")

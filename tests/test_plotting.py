@@ -1,7 +1,7 @@
 """Tests of what the figures, animations and recordings draw.
 
-The drawn geometry (geogait.plotting.geometry, numpy only), the contour lines of F
-(geogait.flows.level_contours, cached on the stance pair) and the shared drawing
+The drawn geometry (geogait.output.geometry, numpy only), the contour lines of F
+(geogait.mechanics.flows.level_contours, cached on the stance pair) and the shared drawing
 functions, checked against the library's own quantities and the paper's geometry.
 """
 
@@ -17,8 +17,9 @@ from matplotlib.figure import Figure
 
 import geogait as gg
 from geogait import plotting
-from geogait import scenarios as scn
-from geogait.plotting import geometry, shape_space, world
+from geogait.output import scenarios as scn
+from geogait.plotting import shape_space, world
+from geogait.output import geometry
 
 
 @pytest.fixture(scope="module")
@@ -126,7 +127,7 @@ def test_stance_paths_run_from_alpha_0_to_alpha_pi_on_one_level(smoke):
 
 
 def test_geometry_and_recording_import_no_matplotlib():
-    code = ("import sys, geogait.plotting.geometry, geogait.recording; "
+    code = ("import sys, geogait.output.geometry, geogait.output.recording; "
             "print('matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -190,7 +191,7 @@ def test_trajectory_snapshots_fade_in_order():
 
 
 def test_cycle_end_paths_draw_the_given_positions_and_the_point():
-    from geogait import audit
+    from geogait.audit import emulation as audit
 
     runs = {b: audit.gait_sequence([5, 11], b) for b in ("exact", "emulated")}
     ax = Figure().subplots()
@@ -482,12 +483,12 @@ def test_swing_range_wedges_span_each_legs_limits():
 
 @pytest.fixture(scope="module")
 def steering_records():
-    return gg.control.labelled_gaits(range(4, 16))
+    return gg.gaits.control.labelled_gaits(range(4, 16))
 
 
 @pytest.fixture(scope="module")
 def speed_run():
-    return gg.control.labelled_run(range(1, 4), n_per_cycle=12)
+    return gg.gaits.control.labelled_run(range(1, 4), n_per_cycle=12)
 
 
 def test_cycle_starts_are_the_group_powers_of_the_cycle_displacement():
@@ -500,7 +501,7 @@ def test_cycle_starts_are_the_group_powers_of_the_cycle_displacement():
 
 
 def test_field_figure_labels_every_gait_inside_its_panel(steering_records):
-    f = gg.control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
+    f = gg.gaits.control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
     points, labels = fields.group_marks([r for r in steering_records if r["u1"] == [1.0, 1.0]])
     assert sorted(labels) == ["4, 9", "5", "6", "7", "8"]  # 4 and 9 share the origin
     fig = fields.field_figure(f, points, labels)
@@ -518,7 +519,7 @@ def test_field_figure_labels_every_gait_inside_its_panel(steering_records):
 
 
 def test_field_figure_marks_nothing_on_a_component_that_is_zero_everywhere():
-    f = gg.control.scaling_field("trot", grid=9)
+    f = gg.gaits.control.scaling_field("trot", grid=9)
     fig = fields.field_figure(f, [[0.1, 0.1], [0.4, 0.4]], ["1", "2"], radii=(0.1, 0.4),
                               label_panels=(0,))
     x_ax, y_ax, theta_ax = fig.axes[:3]
@@ -528,7 +529,7 @@ def test_field_figure_marks_nothing_on_a_component_that_is_zero_everywhere():
 
 
 def test_course_figure_ticks_apart_and_lines_visible_on_white():
-    courses = {a: gg.control.anisotropy("trot", a=a, n=32)["z"] for a in (0.1, 0.4, 0.7)}
+    courses = {a: gg.gaits.control.anisotropy("trot", a=a, n=32)["z"] for a in (0.1, 0.4, 0.7)}
     trs = [gg.TwoBeatGait("trot", u1=0.7 * np.array([np.cos(d), np.sin(d)]))
            .trajectory(5, 8) for d in np.arange(8) * np.pi / 4]  # as in chapter 06
     fig = fields.course_figure(courses, {a: (4, "mark") for a in courses}, trs,
@@ -593,7 +594,7 @@ def test_variant_paths_figure_puts_the_key_in_the_free_cell():
 
 
 def test_composite_figure_zooms_onto_the_lateral_gaits():
-    tr, recs = gg.control.labelled_run(range(8, 12), n_per_cycle=8)
+    tr, recs = gg.gaits.control.labelled_run(range(8, 12), n_per_cycle=8)
     labels = [r["label"] for r in recs]
     fig = world.composite_figure(tr, labels, labels.index(10))
     _assert_legible(fig)
@@ -609,12 +610,12 @@ def test_composite_figure_zooms_onto_the_lateral_gaits():
 
 def test_anisotropy_and_profile_figures_are_legible():
     a = np.geomspace(0.05, 1.0, 5)
-    sw = [gg.control.anisotropy("trot", a=v, n=24) for v in a]
+    sw = [gg.gaits.control.anisotropy("trot", a=v, n=24) for v in a]
     fig = fields.anisotropy_figure(a, [s["max_abs_y"] for s in sw], [s["max_abs_x"] for s in sw],
                                    (0.1,), [sw[1]["ratio"]], square_ratio=3.5)
     _assert_legible(fig)
-    f = gg.control.sliding_field("trot", grid=9)
-    prof = (*gg.control.diagonal_profile(f, 1), *gg.control.diagonal_profile(f, -1))
+    f = gg.gaits.control.sliding_field("trot", grid=9)
+    prof = (*gg.gaits.control.diagonal_profile(f, 1), *gg.gaits.control.diagonal_profile(f, -1))
     fig = fields.profiles_figure([prof, prof], ["a", "b"])
     _assert_legible(fig)
     _assert_tick_labels_apart(fig)
@@ -624,7 +625,7 @@ def test_anisotropy_and_profile_figures_are_legible():
 def test_a_field_of_one_sign_is_coloured_over_its_own_range():
     """The forward trot's y over the slides is positive everywhere (about 1.42 to 1.74): on a
     map centred on zero it would be one flat red."""
-    f = gg.control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
+    f = gg.gaits.control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
     out = fields.field_panels(Figure(figsize=(7.7, 3)).subplots(1, 3), f)
     y = f.z[..., 1]
     assert y.min() > 1.0

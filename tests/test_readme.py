@@ -48,14 +48,15 @@ def test_readme_layout_lists_nothing_that_is_gone():
 def test_contributing_layout_names_every_library_module():
     block = layout_block("CONTRIBUTING.md")
     listed = set(re.findall(r"\b(\w+\.py)\b", block))
-    modules = {p.name for p in (REPO_ROOT / "geogait").glob("*.py")} - {"__init__.py",
-                                                                        "__main__.py"}
-    modules |= {p.name for p in (REPO_ROOT / "geogait" / "plotting").glob("*.py")} - {
-        "__init__.py"}
+    package = REPO_ROOT / "geogait"
+    modules = {p.name for p in package.rglob("*.py")} - {"__init__.py", "__main__.py"}
     missing = sorted(modules - listed)
     assert not missing, f"CONTRIBUTING.md's Layout section does not describe {missing}"
-    elsewhere = [REPO_ROOT, REPO_ROOT / "tools", REPO_ROOT / "geogait" / "plotting"]
-    gone = sorted(m for m in listed - modules if not any((d / m).exists() for d in elsewhere))
+    folders = sorted({p.parent.name + "/" for p in package.rglob("*.py")} - {"geogait/"})
+    unlisted = [f for f in folders if f not in block]
+    assert not unlisted, f"CONTRIBUTING.md's Layout section does not name {unlisted}"
+    gone = sorted(m for m in listed - modules - {"__init__.py"}
+                  if not any((d / m).exists() for d in (REPO_ROOT, REPO_ROOT / "tools")))
     assert not gone, f"CONTRIBUTING.md's Layout section lists modules that do not exist: {gone}"
 
 

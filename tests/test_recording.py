@@ -24,10 +24,12 @@ import rerun as rr
 from rerun.chunk import RrdReader
 
 import geogait as gg
-from geogait import cli, cli_record, recording
-from geogait import scenarios as scn
+from geogait.cli import main as cli
+from geogait.cli import record as cli_record
+from geogait.output import recording
+from geogait.output import scenarios as scn
 from geogait._io import atomic_paths
-from geogait.plotting.geometry import world_geometry
+from geogait.output.geometry import world_geometry
 
 
 @pytest.fixture(autouse=True)

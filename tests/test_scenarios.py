@@ -1,4 +1,4 @@
-"""Tests of geogait.scenarios: the catalogue and the named scenarios."""
+"""Tests of geogait.output.scenarios: the catalogue and the named scenarios."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import scenarios as scn
+from geogait.output import scenarios as scn
 
 
 @pytest.fixture(scope="module")
@@ -111,7 +111,7 @@ def test_direction_control_loops_close_and_gains_lie_on_circles(smoke):
 
 def test_steering_composite_matches_the_control_module(smoke):
     sc = smoke["steering_composite"]
-    tr, recs = gg.control.labelled_run(n_per_cycle=sc.params["n_per_cycle"])
+    tr, recs = gg.gaits.control.labelled_run(n_per_cycle=sc.params["n_per_cycle"])
     assert np.array_equal(sc.trajectory.pose, tr.pose)
     assert sc.params["labels"] == list(range(4, 16))
     assert np.allclose(sc.trajectory.pose[-1], sc.displacement(), atol=1e-9)

@@ -1,4 +1,4 @@
-"""Tests of geogait.schedule: the exact gait model with its Jacobian, gain schedules and files.
+"""Tests of geogait.design.schedule: the exact gait model with its Jacobian, gain schedules and files.
 
 Cross-checks are against the library's fast evaluator (``cycle_displacement``), finite
 differences of it, the stratified panel ``-A DeltaAlpha_F`` (the local connection, a separate
@@ -16,9 +16,9 @@ from scipy.interpolate import RegularGridInterpolator
 from scipy.sparse.linalg import spsolve
 
 import geogait as gg
-from geogait import se2
-from geogait.gaits import SIGMA, T0, default_reference
-from geogait.schedule import GaitModel, Schedule, separable_field
+from geogait.mechanics import se2
+from geogait.gaits.subgaits import SIGMA, T0, default_reference
+from geogait.design.schedule import GaitModel, Schedule, separable_field
 
 
 @pytest.fixture(scope="module")
@@ -249,7 +249,7 @@ def test_foreign_npz_is_a_data_file_error(tmp_path):
 
 
 def test_other_version_is_a_data_file_error(saved, tmp_path):
-    from geogait.schedule import _checksum
+    from geogait.design.schedule import _checksum
 
     def old(meta):
         meta.pop("sha256")
@@ -276,10 +276,10 @@ def test_wrong_gait_is_a_data_file_error(saved):
 def test_separable_field_equals_control_fields(gait):
     a = separable_field(gait, "scaling", grid=21, fixed=(0.3, -0.2))
     # control.scaling_field is itself separable now: compare with the per-point evaluator
-    b = gg.control.scaling_field(gait, grid=21, u2=(0.3, -0.2), system=gg.rigid_quadruped())
+    b = gg.gaits.control.scaling_field(gait, grid=21, u2=(0.3, -0.2), system=gg.rigid_quadruped())
     assert np.abs(a.z - b.z).max() < 1e-13 and np.abs(a.z_sum - b.z_sum).max() < 1e-13
     c = separable_field(gait, "sliding", grid=11, fixed=(-1.0, 1.0))
-    d = gg.control.sliding_field(gait, u1=(-1.0, 1.0), grid=11)
+    d = gg.gaits.control.sliding_field(gait, u1=(-1.0, 1.0), grid=11)
     assert np.abs(c.z - d.z).max() < 1e-13
     with pytest.raises(gg.InputRangeError):
         separable_field(gait, "diagonal")
@@ -288,7 +288,7 @@ def test_separable_field_equals_control_fields(gait):
 def test_the_solvers_direct_spline_call_equals_scipys_public_one():
     """GaitModel._jac_lists calls scipy's C evaluator directly; the numbers must be those of
     BSpline.__call__, bit for bit, also outside the fitted range (extrapolation)."""
-    from geogait import schedule
+    from geogait.design import schedule
 
     m = schedule.GaitModel("trot")
     s = np.array([0.31, -0.77, 1.2, -1.9])

@@ -1,4 +1,4 @@
-"""Group laws of SE(2) (geogait.se2) as property tests.
+"""Group laws of SE(2) (geogait.mechanics.se2) as property tests.
 
 Poses are ``(x, y, theta)``; angles are compared modulo 2 pi.  The angle strategy mixes
 uniform angles with the hard cases: near 0 (the series branch of exp/log, |theta| ~ 1e-5,
@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from scipy.linalg import expm
 
 import geogait as gg
-from geogait import se2
+from geogait.mechanics import se2
 
 # GEOGAIT_HYPOTHESIS_EXAMPLES lowers the count where the same tests run hundreds of times
 # (the nox session ``mutation``)

@@ -1,4 +1,4 @@
-"""One stance pair (geogait.stance): F, the connection, the unit flow field, singular shapes, panels.
+"""One stance pair (geogait.mechanics.stance): F, the connection, the unit flow field, singular shapes, panels.
 
 Expected values are derived independently of the library:
 
@@ -460,8 +460,7 @@ def test_each_bad_argument_of_a_stance_pair_gets_its_named_error_and_message(k):
 
 
 def test_the_seed_limit_is_inclusive(monkeypatch):
-    import geogait.stance as stance_mod
-
+    import geogait.mechanics.stance as stance_mod
     monkeypatch.setattr(stance_mod, "MAX_SEEDS", 8)
     assert _S.critical_points(seeds=8)  # at the limit
     with pytest.raises(gg.InputRangeError, match="between 1 and 8"):
@@ -523,7 +522,7 @@ def test_critical_points_need_at_least_one_seed():
     with pytest.raises(gg.InputRangeError, match=r"^seeds must be between 1 and"):
         st.critical_points(seeds=0)
     one = st.critical_points(seeds=1)  # one Newton start, plus the coincident-feet shape
-    assert one and all(isinstance(c, gg.stance.CriticalPoint) for c in one)
+    assert one and all(isinstance(c, gg.mechanics.stance.CriticalPoint) for c in one)
 
 
 def test_level_contours_are_computed_once_and_returned():
@@ -531,7 +530,7 @@ def test_level_contours_are_computed_once_and_returned():
     # whose state its forked mutant runs inherit) answers the first call
     st = gg.System(gg.rigid_quadruped().legs, "fresh quadruped").stance(2, 4)
     a = st.level_contours(n_levels=4, n_points=50, grid=21)
-    assert isinstance(a, gg.flows.LevelContours) and len(a.lines) > 0
+    assert isinstance(a, gg.mechanics.flows.LevelContours) and len(a.lines) > 0
     assert st.level_contours(n_levels=4, n_points=50, grid=21) is a
 
 

@@ -1,4 +1,4 @@
-"""Tests of geogait.sweep: the Dask sweep over body geometry.
+"""Tests of geogait.mobility.sweep: the Dask sweep over body geometry.
 
 One two-worker LocalCluster is shared by the module (starting one takes seconds); the
 worker-count test starts its own one-worker cluster through ``sweep(workers=1)``.
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import mobility as mb
-from geogait import sweep as sw
+from geogait.mobility import metrics as mb
+from geogait.mobility import sweep as sw
 
 # 2 x 2 x 2 bodies, trot and bound (16 cells); the fiducial body is cell (1, 0, 0), and the
 # bound of body (0, 1, 1) has no reference shape inside the window (a failed cell)

@@ -1,4 +1,4 @@
-"""Leg modules and systems (geogait.systems): foot geometry, Jacobians, validation.
+"""Leg modules and systems (geogait.mechanics.systems): foot geometry, Jacobians, validation.
 
 The Jacobians are checked two ways: against the paper's eq. 1 (``J_1`` of the four-bar) and
 against a finite-difference derivation that never touches the library's Jacobian code: the
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait import se2
+from geogait.mechanics import se2
 
 RNG = np.random.default_rng(20240402)
 
@@ -230,4 +230,4 @@ def test_stance_pairs_are_cached_per_system():
     assert q.stance(1, 3).legs == (q.leg(1), q.leg(3))
     assert gg.GAIT_PAIRS == {"trot": ((1, 3), (2, 4)), "bound": ((1, 2), (3, 4)),
                              "pace": ((2, 3), (1, 4))}
-    assert gg.gaits.GAIT_PAIRS is gg.GAIT_PAIRS
+    assert gg.gaits.subgaits.GAIT_PAIRS is gg.GAIT_PAIRS

@@ -5,7 +5,7 @@ This package module holds the pieces every panel shares (:func:`save_figure`,
 :func:`shape_grid`, :func:`diverging_heatmap`, :func:`diagonals`, the colours and the
 component symbols) and imports no matplotlib itself; the drawings live in submodules:
 
-* :mod:`geogait.plotting.geometry` -- the drawn geometry as arrays (numpy only; the
+* :mod:`geogait.output.geometry` -- the drawn geometry as arrays (numpy only; the
   recordings use it too);
 * :mod:`geogait.plotting.robot` -- a system's body, legs, feet and frames;
 * :mod:`geogait.plotting.shape_space` -- shape-space panels: axes, contours of ``F``,
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._io import atomic_write
+from geogait._io import atomic_write
 
 __all__ = [
     "save_figure",

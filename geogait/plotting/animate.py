@@ -8,7 +8,7 @@ frames as an H.264 ``.mp4`` with the ffmpeg binary of the pinned ``imageio-ffmpe
 beside a poster ``.png`` (the first frame).  Both are written atomically and carry the
 geogait version and the drawing parameters (the video's ``comment`` tag, the PNG's
 ``Description`` text chunk).  The book shows them with
-:meth:`geogait.booktools.FigurePublisher.animation`.
+:meth:`geogait.book.tools.FigurePublisher.animation`.
 
 >>> import tempfile, pathlib
 >>> import geogait as gg
@@ -31,10 +31,10 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from .._io import atomic_paths
-from ..errors import InputRangeError, ShapeInputError
-from . import STANCE_COLOR, SWING_COLOR
-from .geometry import body_outline, stance_paths, world_geometry
+from geogait._io import atomic_paths
+from geogait.errors import InputRangeError, ShapeInputError
+from geogait.plotting import STANCE_COLOR, SWING_COLOR
+from geogait.output.geometry import body_outline, stance_paths, world_geometry
 
 __all__ = [
     "Animation",
@@ -371,7 +371,7 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
     import imageio_ffmpeg
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from .. import __version__
+    from geogait._version import __version__
 
     tr = trajectory
     path = Path(path)

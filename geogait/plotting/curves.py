@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import COMPONENTS, UNITS
+from geogait.plotting import COMPONENTS, UNITS
 
 __all__ = ["input_curves", "CURVE_STYLES"]
 
@@ -40,7 +40,7 @@ def input_curves(axes, u, curves, *, readings=None, reading_label="published rea
         Legend label -> displacements, array shape (n, 3).
     readings : dict, optional
         Component index -> ``(u, value)``, arrays shape (k,): points to mark (e.g.
-        published readings; :func:`geogait.booktools.slide_readings`).
+        published readings; :func:`geogait.book.tools.slide_readings`).
     reading_label : str
     input_label : str
         The horizontal axis label.

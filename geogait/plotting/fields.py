@@ -3,13 +3,13 @@
 Every drawing function draws onto the ``Axes`` it is given and returns what it drew;
 the ``*_figure`` functions lay out a chapter's multi-panel figure (sized for the book's
 7.7 in column, text at 9 pt or more) from those drawings and return the ``Figure``.
-Inputs are plain arrays (a :class:`geogait.control.Field`'s ``a``, ``b`` and ``z``), so
+Inputs are plain arrays (a :class:`geogait.gaits.control.Field`'s ``a``, ``b`` and ``z``), so
 nothing here computes locomotion; the body paths of Fig. 6b and 6f are in
 :mod:`geogait.plotting.world`.
 
 >>> from matplotlib.figure import Figure
 >>> import geogait as gg
->>> f = gg.control.scaling_field(grid=5)
+>>> f = gg.gaits.control.scaling_field(grid=5)
 >>> fig = Figure(figsize=(9, 3))
 >>> arts = field_panels(fig.subplots(1, 3), f)
 >>> [a["contour"] is None for a in arts]  # theta is zero on the scaling subspace: no contour
@@ -21,7 +21,7 @@ from __future__ import annotations
 import matplotlib as mpl
 import numpy as np
 
-from . import COMPONENTS, UNITS, diagonals, diverging_heatmap
+from geogait.plotting import COMPONENTS, UNITS, diagonals, diverging_heatmap
 
 __all__ = [
     "field_panels",
@@ -57,7 +57,7 @@ SMALL = 9
 
 def field_panels(axes, field, *, vlims=(None, None, None), zero_tol=1e-9, ylabel_all=False,
                  cbar_location="top"):
-    """The x, y and theta panels of a :class:`~geogait.control.Field` on three axes.
+    """The x, y and theta panels of a :class:`~geogait.gaits.control.Field` on three axes.
 
     Each is a :func:`~geogait.plotting.diverging_heatmap` of one component with its zero
     contour, and a colour bar (on top by default) labelled with the component and its
@@ -253,7 +253,7 @@ def theta_profiles(ax, profiles):
     """Net rotation per cycle along the two diagonals of a sliding field.
 
     ``profiles = (u_diag, theta_diag, u_anti, theta_anti)`` as returned by
-    :func:`geogait.control.diagonal_profile` with sign +1 and -1, each shape ``(m,)``.
+    :func:`geogait.gaits.control.diagonal_profile` with sign +1 and -1, each shape ``(m,)``.
     Returns the two Line2D.
     """
     s_d, th_d, s_a, th_a = profiles
@@ -344,7 +344,7 @@ def field_figure(field, points=(), labels=(), *, radii=(), label_panels=(0, 1, 2
     zero everywhere gets no marks.  Returns the Figure.
 
     >>> import geogait as gg
-    >>> f = gg.control.sliding_field(grid=5)
+    >>> f = gg.gaits.control.sliding_field(grid=5)
     >>> pts, labs = group_marks([{"label": 4, "u2": [0.5, -0.5]}, {"label": 5, "u2": [0.5, -0.5]}])
     >>> fig = field_figure(f, pts, labs, label_panels=(2,))
     >>> [t.get_text() for t in fig.axes[2].texts]

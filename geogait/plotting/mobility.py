@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..gaits import GAIT_PAIRS
-from . import diverging_heatmap
-from .shape_space import draw_F_contours, draw_stance_path, mark_singular, shape_axes
+from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.plotting import diverging_heatmap
+from geogait.plotting.shape_space import draw_F_contours, draw_stance_path, mark_singular, shape_axes
 
 __all__ = ["stance_pair_panels", "input_labels", "metric_map", "claim_scatter"]
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import COMPONENTS, MIN_FONT_PT, STANCE_COLOR, SWING_COLOR, UNITS
+from geogait.plotting import COMPONENTS, MIN_FONT_PT, STANCE_COLOR, SWING_COLOR, UNITS
 
 __all__ = [
     "draw_phase_panel",

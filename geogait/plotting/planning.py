@@ -1,13 +1,13 @@
 r"""Gain schedules, the reachable set, inverse design and path following (chapter 10).
 
 Every function draws onto the ``Axes`` it is given (one, or a short sequence for a row of
-panels) and returns what it drew; the numbers come from :mod:`geogait.schedule` and
-:mod:`geogait.planning`, nothing here computes locomotion.
+panels) and returns what it drew; the numbers come from :mod:`geogait.design.schedule` and
+:mod:`geogait.design.planning`, nothing here computes locomotion.
 
 >>> import matplotlib
 >>> matplotlib.use("Agg")
 >>> from matplotlib.figure import Figure
->>> from geogait.schedule import Schedule
+>>> from geogait.design.schedule import Schedule
 >>> axes = Figure().subplots(1, 3)
 >>> len(subgait_tables(axes, Schedule.build("trot", resolution=5), 0))
 3
@@ -19,8 +19,8 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.colors import ListedColormap
 
-from . import COMPONENTS, UNITS, diverging_heatmap
-from .robot import draw_system
+from geogait.plotting import COMPONENTS, UNITS, diverging_heatmap
+from geogait.plotting.robot import draw_system
 
 __all__ = [
     "subgait_tables",
@@ -72,7 +72,7 @@ def schedule_errors(ax, rows, *, target: float = 1e-4, default=(17, 3, "float32"
     """Largest per-cycle lookup error against the table resolution, one line per variant.
 
     ``rows`` are dicts with ``resolution``, ``degree``, ``dtype`` and ``max``
-    (:meth:`geogait.schedule.Schedule.error`).  The target is a dashed line and the
+    (:meth:`geogait.design.schedule.Schedule.error`).  The target is a dashed line and the
     default schedule a ring.  Returns the lines.
     """
     arts = []
@@ -106,9 +106,9 @@ def reachable_slices(axes, reachable, thetas, tol: float = 0.01, *, extent=None,
     """Slices of the reachable set: the positions ``(x, y)`` reached with ``theta`` near each value.
 
     One axes per ``theta`` in ``thetas``: the exact samples of ``reachable`` (a
-    :class:`~geogait.planning.ReachableSet`) whose rotation is within ``tol`` of it, counted
+    :class:`~geogait.design.planning.ReachableSet`) whose rotation is within ``tol`` of it, counted
     in square cells of side ``cell`` (log colour scale; white: no sample), on shared limits.
-    ``extent`` (from :func:`geogait.planning.reachable_extent`) adds the bounding box of the
+    ``extent`` (from :func:`geogait.design.planning.reachable_extent`) adds the bounding box of the
     whole set as a dashed rectangle.  Returns the histogram images.
     """
     b = reachable.bounds()
@@ -164,7 +164,7 @@ def solution_family(ax_u, ax_e, s, u, *, chosen: int | None = None):
     """The one-parameter family of inputs that give one displacement, and their effort.
 
     ``ax_u``: the four inputs against the arc length ``s`` along the family
-    (:func:`geogait.planning.solution_family`); ``ax_e``: the effort ``|u|^2``.  The design
+    (:func:`geogait.design.planning.solution_family`); ``ax_e``: the effort ``|u|^2``.  The design
     (index ``chosen``, by default ``s = 0``) is marked on both.  Returns the lines.
     """
     s, u = np.asarray(s, float), np.asarray(u, float)
@@ -223,7 +223,7 @@ def following_path(ax, run, *, color=LOOP_COLORS["closed"], robots=(), label=Non
                    reference=True):
     """One path-following run: the reference path, the executed cycle ends and path.
 
-    ``run`` is a :class:`~geogait.planning.FollowResult`; ``robots`` are cycle indices at
+    ``run`` is a :class:`~geogait.design.planning.FollowResult`; ``robots`` are cycle indices at
     which to draw the robot at its executed pose (a neutral shape, stance feet of the
     first subgait).  Returns the artists.
     """
@@ -236,7 +236,7 @@ def following_path(ax, run, *, color=LOOP_COLORS["closed"], robots=(), label=Non
                         mfc="none", alpha=0.6)
     p = run.poses
     arts += ax.plot(p[:, 0], p[:, 1], "-o", color=color, lw=1.4, ms=2.5, label=label)
-    from ..systems import rigid_quadruped
+    from geogait.mechanics.systems import rigid_quadruped
 
     quad = rigid_quadruped()
     for k in robots:
@@ -266,7 +266,7 @@ def loop_paths(ax, runs, *, robots=()):
 def tracking_errors(ax_ct, ax_hd, runs):
     """Cross-track and heading error at every cycle end, one line per run of ``runs``.
 
-    ``runs`` maps a name (``"closed"``, ``"open"``) to a :class:`~geogait.planning.FollowResult`.
+    ``runs`` maps a name (``"closed"``, ``"open"``) to a :class:`~geogait.design.planning.FollowResult`.
     Returns the lines.
     """
     arts = []

@@ -1,7 +1,7 @@
 r"""The robot drawn in the plane: body, legs and feet, and its SE(2) frames (Fig. 2a, 3a-b).
 
 Every function draws onto the ``Axes`` it is given and returns the artists it made;
-the geometry comes from :mod:`geogait.plotting.geometry`.
+the geometry comes from :mod:`geogait.output.geometry`.
 
 >>> import matplotlib
 >>> matplotlib.use("Agg")
@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import Arc, FancyArrowPatch
 
-from .. import se2
-from . import MIN_FONT_PT, STANCE_COLOR, SWING_COLOR
-from .geometry import body_outline, frame_poses
+from geogait.mechanics import se2
+from geogait.plotting import MIN_FONT_PT, STANCE_COLOR, SWING_COLOR
+from geogait.output.geometry import body_outline, frame_poses
 
 __all__ = [
     "draw_system",

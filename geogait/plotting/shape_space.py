@@ -22,8 +22,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.collections import LineCollection
 
-from . import COMPONENTS, MIN_FONT_PT, STANCE_COLOR, diverging_heatmap, legend_panel, shape_grid
-from . import diagonals as _diagonals
+from geogait.plotting import COMPONENTS, MIN_FONT_PT, STANCE_COLOR, diverging_heatmap, legend_panel, shape_grid
+from geogait.plotting import diagonals as _diagonals
 
 __all__ = [
     "shape_axes",
@@ -239,7 +239,7 @@ def draw_panels(axes, stance, n=101, path=None, mark=None, legend_ax=None):
     >>> [o["colorbar"].ax.get_ylabel() for o in out]
     ['$dz_{x}$ (length units)', '$dz_{y}$ (length units)', '$dz_{\\theta}$ (rad)']
     """
-    from . import UNITS
+    from geogait.plotting import UNITS
 
     out = []
     for k, (ax, name) in enumerate(zip(axes, COMPONENTS)):
@@ -265,7 +265,7 @@ def draw_panels(axes, stance, n=101, path=None, mark=None, legend_ax=None):
 def draw_stance_windows(ax, stance, subgaits, n=101, component=2):
     r"""Stance windows of subgaits on one panel component (the theta-panel by default).
 
-    ``subgaits`` maps a legend label to a :class:`~geogait.gaits.Subgait`; the first is
+    ``subgaits`` maps a legend label to a :class:`~geogait.gaits.subgaits.Subgait`; the first is
     drawn as a thin black path with its direction, the others as wide translucent bands
     under it; the first one's ``alpha_*`` is a gold star.  The panel has a colour bar.
     Returns the artists.
@@ -280,7 +280,7 @@ def draw_stance_windows(ax, stance, subgaits, n=101, component=2):
     >>> [t.get_text() for t in ax.get_legend().get_texts()]
     ['off', 'centred', '$\\alpha_*$']
     """
-    from . import UNITS
+    from geogait.plotting import UNITS
 
     name = COMPONENTS[component]
     arts = [draw_panel(ax, stance, component, n=n, colorbar=True,
@@ -444,7 +444,7 @@ def draw_subpanels(axes, subgaits, n=101):
     >>> [cb.ax.get_ylabel() for cb in cbs][2]
     '$dz^{\\theta}$ (rad)'
     """
-    from . import UNITS
+    from geogait.plotting import UNITS
 
     axes = np.asarray(axes)
     cbars = []
@@ -528,7 +528,7 @@ def draw_two_beat_ribbons(axes, gait, tau, total, sub, legend_ax=None, every=Non
     >>> cbs[2].ax.get_ylabel()
     '$dz^{\\theta}_{13 \\leftrightarrow 24}$ (rad)'
     """
-    from . import UNITS
+    from geogait.plotting import UNITS
 
     (i, j), (k, m) = (sg.stance.pair for sg in gait.subgaits)
     every = max(1, len(tau) // 60) if every is None else every
@@ -562,7 +562,7 @@ def draw_variant_paths(axes, variants, colors, label, reference, n=101, limits=N
     ----------
     axes : sequence of Axes, one per variant
     variants : dict
-        Input value -> :class:`~geogait.gaits.TwoBeatGait`, drawn in order.
+        Input value -> :class:`~geogait.gaits.subgaits.TwoBeatGait`, drawn in order.
     colors : dict
         Input value -> matplotlib colour.
     label : str

@@ -1,6 +1,6 @@
 r"""A fast exact level curve of ``F`` and reference-shape finder for sweeps (private).
 
-:class:`geogait.flows.LevelCurve` and :func:`geogait.flows.reference_point` are built for
+:class:`geogait.mechanics.flows.LevelCurve` and :func:`geogait.mechanics.flows.reference_point` are built for
 one system at a time: adaptive DOP853 with events at every step, saddle events from the
 critical points of ``F``, a 4001-sample window search.  A sweep over body geometry builds
 four of them per body, and there that build dominates.  This module computes the same
@@ -10,9 +10,9 @@ objects in a few milliseconds:
   Dormand-Prince method of :class:`scipy.integrate.DOP853` (its tableau, its 7th-order dense
   output) at a fixed step ``h = 0.05`` (shortened where the curve bends), in plain floats.
   A point at any arc length is that dense output projected back onto the level set by one
-  Newton step, as :class:`~geogait.flows.LevelCurve` projects its adaptive dense output.
+  Newton step, as :class:`~geogait.mechanics.flows.LevelCurve` projects its adaptive dense output.
 * :func:`reference_and_curve` finds the reference shape exactly as
-  :func:`~geogait.flows.reference_point` does (the in-window zero of the theta-panel on the
+  :func:`~geogait.mechanics.flows.reference_point` does (the in-window zero of the theta-panel on the
   level through ``near`` that is closest to ``near``) and returns the curve re-centred on it.
 
 Both agree with the library's objects to about ``1e-11`` (``tests/test_mobility.py``).
@@ -39,7 +39,7 @@ import numpy as np
 from scipy.integrate import DOP853
 from scipy.optimize import brentq
 
-from .flows import arc_window, in_window_zeros, panel_zeros
+from geogait.mechanics.flows import arc_window, in_window_zeros, panel_zeros
 
 #: Walk step in arc length (shortened where the curve bends, see :data:`TURN`).
 STEP = 0.05
@@ -47,7 +47,7 @@ STEP = 0.05
 TURN = 0.2
 _STEP_MIN = 1e-7
 _MAX_STEPS = 100_000
-#: Largest arc length walked before giving up (as :class:`~geogait.flows.LevelCurve`).
+#: Largest arc length walked before giving up (as :class:`~geogait.mechanics.flows.LevelCurve`).
 MAX_ARC = 400.0
 _N = DOP853.n_stages
 
@@ -75,7 +75,7 @@ class NeedsLibrary(Exception):
     """The fast walk met a case it does not handle; use the library's LevelCurve instead."""
 
 
-class _Pair:
+class PairWalk:
     """Plain-float constants of a stance pair ``S_ij`` and its vectorised geometry."""
 
     def __init__(self, stance):
@@ -177,7 +177,7 @@ class _Pair:
     def displacement(feet_start, feet_end):
         """Closed-form stance displacement from the pinned feet at both ends: ``(..., 3)``.
 
-        As :meth:`~geogait.stance.StancePair.stance_displacement`: ``theta`` turns the
+        As :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`: ``theta`` turns the
         inter-foot vector ``d(end)`` onto ``d(start)``, ``(x, y) = m(start) - R(theta) m(end)``
         with ``m`` the feet's midpoint; ``theta`` in ``(-pi, pi]``.
         """
@@ -263,7 +263,7 @@ def _wrap(x):
 class FastLevelCurve:
     """The level curve of ``F`` through ``start``, by a fixed-step 8th-order walk.
 
-    The interface follows :class:`geogait.flows.LevelCurve` where the sweep needs it:
+    The interface follows :class:`geogait.mechanics.flows.LevelCurve` where the sweep needs it:
     ``curve(s)`` for signed arc lengths ``s (...)`` from ``alpha0`` (shape ``(..., 2)``),
     ``F0``, ``period``, ``closed``, ``alpha0``, ``window``.
 
@@ -287,7 +287,7 @@ class FastLevelCurve:
 
     def __init__(self, stance, start, reach=None, _origin: float = 0.0, _walk=None):
         self.stance, self.reach = stance, reach
-        self.pair = _Pair(stance)
+        self.pair = PairWalk(stance)
         if _walk is None:
             _walk = self._walk(np.asarray(start, dtype=float), reach)
         (self._lo, self._t, self._h, self._y, self._F, self.period, self._shift, self.F0,
@@ -428,7 +428,7 @@ def se2_wrap(x):
 
 
 def reference_and_curve(stance, near, F_level=None, reach=None):
-    r"""The reference shape of :func:`geogait.flows.reference_point` and its level curve, fast.
+    r"""The reference shape of :func:`geogait.mechanics.flows.reference_point` and its level curve, fast.
 
     Parameters
     ----------

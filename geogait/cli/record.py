@@ -26,15 +26,12 @@ import sys
 from pathlib import Path
 from urllib.parse import quote
 
-from . import scenarios as scn
-from .cli import add_gait_args, check_out_path, count
-from .errors import GeogaitError, InputRangeError
+from geogait.output import scenarios as scn
+from geogait.cli.common import DEFAULT_DIR, recording_path, human_size, add_gait_args, check_out_path, count
+from geogait.errors import GeogaitError, InputRangeError
 
 __all__ = ["add_parsers", "cmd_record", "cmd_replay", "resolve_recording", "rerun_binary",
-           "has_display", "DEFAULT_DIR"]
-
-#: Where recordings go unless ``--out`` says otherwise.
-DEFAULT_DIR = Path("build/recordings")
+           "has_display"]
 
 
 def add_parsers(subparsers) -> None:
@@ -68,20 +65,9 @@ def add_parsers(subparsers) -> None:
     rep.set_defaults(func=cmd_replay)
 
 
-def _out_path(out, name: str) -> Path:
-    if out is None:
-        return DEFAULT_DIR / f"{name}.rrd"
-    p = Path(out)
-    return p if p.suffix == ".rrd" else p / f"{name}.rrd"
-
-
-def _size(n: int) -> str:
-    return f"{n / 1e6:.2f} MB" if n >= 1e5 else f"{n / 1e3:.1f} kB"
-
-
 def cmd_record(args) -> int:
     """Handler of ``record``."""
-    from .recording import record  # rerun is imported only when recording
+    from geogait.output.recording import record  # rerun is imported only when recording
 
     if args.list:
         width = max(map(len, scn.SCENARIOS))
@@ -99,14 +85,14 @@ def cmd_record(args) -> int:
     else:
         raise InputRangeError("give a scenario NAME, --gait ..., or --list")
     # the destination first, so that a bad --out costs nothing (its folders are created)
-    target = check_out_path(_out_path(args.out, name), suffixes=(".rrd",), make_parents=True)
+    target = check_out_path(recording_path(args.out, name), suffixes=(".rrd",), make_parents=True)
     if args.gait:
         sc = scn.custom(args.gait, tuple(args.scale), tuple(args.slide), args.cycles,
                         smoke=args.smoke)
     else:
         sc = scn.get(args.name, smoke=args.smoke)
     path = record(sc, target)
-    print(f"wrote {path} ({_size(path.stat().st_size)})")
+    print(f"wrote {path} ({human_size(path.stat().st_size)})")
     return 0
 
 
@@ -158,11 +144,11 @@ def cmd_replay(args) -> int:
     With ``--web``, rerun serves its web viewer and a gRPC server on 127.0.0.1 until it is
     stopped (Ctrl-C or SIGTERM reach rerun itself: nothing is left running).
     """
-    from .recording import check_recording
+    from geogait.output.recording import check_recording
 
     path = resolve_recording(args.target)
     info = check_recording(path)
-    print(f"{path}: rerun {info['rerun_version']} recording, {_size(info['bytes'])}, "
+    print(f"{path}: rerun {info['rerun_version']} recording, {human_size(info['bytes'])}, "
           f"{len(info['entities'])} entities")
     exe = rerun_binary()
     if not args.web:

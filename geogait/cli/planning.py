@@ -5,16 +5,16 @@ exit status or raises :class:`~geogait.errors.GeogaitError`, which ``geogait.cli
 reports like every other command's errors (one line, exit status 2).
 
 * ``schedule --gait trot --out trot_schedule.npz [--resolution N] [--degree K]
-  [--dtype T] [--json]`` -- build a gain schedule (:class:`geogait.schedule.Schedule`),
+  [--dtype T] [--json]`` -- build a gain schedule (:class:`geogait.design.schedule.Schedule`),
   check it against the exact evaluator and save it;
 * ``inverse --to X Y THETA [--gait G] [--clip] [--model M] [--schedule FILE] [--json]`` --
-  the least-effort inputs of one displacement per cycle (:func:`geogait.planning.inverse`);
+  the least-effort inputs of one displacement per cycle (:func:`geogait.design.planning.inverse`);
   an unreachable target is an error (exit 2, naming the nearest reachable displacement)
   unless ``--clip``;
 * ``follow --path figure8 [--cycles N] [--closed-loop] [--seed S] [--no-slip] [--json]
   [--record [--out PATH]]`` -- receding-horizon path following against a slipping robot
-  (:func:`geogait.planning.follow`), open loop unless ``--closed-loop``; ``--record``
-  writes a rerun recording of the run (:func:`geogait.scenarios.path_following`).
+  (:func:`geogait.design.planning.follow`), open loop unless ``--closed-loop``; ``--record``
+  writes a rerun recording of the run (:func:`geogait.output.scenarios.path_following`).
 
 >>> import argparse
 >>> p = argparse.ArgumentParser(prog="geogait"); sub = p.add_subparsers()
@@ -30,9 +30,9 @@ import math
 import sys
 from pathlib import Path
 
-from .cli import _positive_int
-from .errors import GeogaitError
-from .gaits import GAIT_PAIRS
+from geogait.cli.common import positive_int
+from geogait.errors import GeogaitError
+from geogait.gaits.subgaits import GAIT_PAIRS
 
 __all__ = ["add_parsers", "cmd_schedule", "cmd_inverse", "cmd_follow", "inverse_report"]
 
@@ -44,17 +44,17 @@ def _gait_arg(p):
 
 def add_parsers(subparsers) -> None:
     """Add ``schedule``, ``inverse`` and ``follow`` to an ``argparse`` sub-parsers object."""
-    from .schedule import DEFAULT_DEGREE, DEFAULT_DTYPE, DEFAULT_RESOLUTION
+    from geogait.design.schedule import DEFAULT_DEGREE, DEFAULT_DTYPE, DEFAULT_RESOLUTION
 
     p = subparsers.add_parser(
         "schedule", help="build and save a gain schedule (two subgait tables, .npz)",
         description="Sample the exact displacement of each subgait on a grid of its two "
         "inputs, check the interpolated per-cycle displacement against the exact evaluator "
         "over 20000 seeded random inputs, and save both tables with their metadata and a "
-        "sha256 checksum as one .npz file (geogait.schedule.Schedule).")
+        "sha256 checksum as one .npz file (geogait.design.schedule.Schedule).")
     _gait_arg(p)
     p.add_argument("--out", required=True, help="output .npz file (written atomically)")
-    p.add_argument("--resolution", type=_positive_int, default=DEFAULT_RESOLUTION,
+    p.add_argument("--resolution", type=positive_int, default=DEFAULT_RESOLUTION,
                    help=f"grid points per input axis (default {DEFAULT_RESOLUTION})")
     p.add_argument("--degree", type=int, choices=(1, 3, 5), default=DEFAULT_DEGREE,
                    help=f"spline degree of the interpolant (default {DEFAULT_DEGREE})")
@@ -92,7 +92,7 @@ def add_parsers(subparsers) -> None:
         "heading error of every cycle.")
     p.add_argument("--path", default="figure8",
                    help="circle, figure8, lane_change or parallel_park (default figure8)")
-    p.add_argument("--cycles", type=_positive_int, default=None,
+    p.add_argument("--cycles", type=positive_int, default=None,
                    help="cycles to traverse the path in (default: the path's own)")
     _gait_arg(p)
     p.add_argument("--closed-loop", action="store_true", help="plan from the measured pose")
@@ -111,7 +111,7 @@ def add_parsers(subparsers) -> None:
 # --------------------------------------------------------------------------- schedule
 def cmd_schedule(args) -> int:
     """Handler of ``schedule``."""
-    from .schedule import Schedule
+    from geogait.design.schedule import Schedule
 
     out = Path(args.out)
     if out.suffix.lower() != ".npz":
@@ -135,20 +135,20 @@ def cmd_schedule(args) -> int:
 
 # --------------------------------------------------------------------------- inverse
 def inverse_report(design) -> dict:
-    """The ``inverse`` command's JSON object from an :class:`~geogait.planning.InverseDesign`.
+    """The ``inverse`` command's JSON object from an :class:`~geogait.design.planning.InverseDesign`.
 
     ``u1``, ``u2`` (each a pair: the first and the second subgait's input, 13 and 24 for
     the trot), ``z`` -- the *exact* displacement per cycle of those inputs (the fast
     evaluator, whatever model was solved against) -- and ``residual`` = max ``|z - target|``
     (angle wrapped); then the solver's own fields (``clipped``, ``distance``, ``effort``...).
 
-    >>> from geogait import planning
+    >>> from geogait.design import planning
     >>> r = inverse_report(planning.inverse([0.0, 1.0, 0.0]))
     >>> r["residual"] < 1e-10, len(r["u1"]), len(r["u2"])
     (True, 2, 2)
     """
-    from . import se2
-    from .gaits import cycle_displacement
+    from geogait.mechanics import se2
+    from geogait.gaits.subgaits import cycle_displacement
 
     u = design.u
     z = cycle_displacement(design.gait, u[0], u[1], u[2], u[3])
@@ -163,8 +163,8 @@ def inverse_report(design) -> dict:
 
 def cmd_inverse(args) -> int:
     """Handler of ``inverse``."""
-    from . import planning
-    from .schedule import Schedule
+    from geogait.design import planning
+    from geogait.design.schedule import Schedule
 
     if not all(math.isfinite(v) for v in args.to):
         raise GeogaitError(f"--to must be three finite numbers X Y THETA; got {args.to}")
@@ -193,8 +193,8 @@ def cmd_inverse(args) -> int:
 # --------------------------------------------------------------------------- follow
 def cmd_follow(args) -> int:
     """Handler of ``follow``."""
-    from . import planning
-    from . import scenarios as scn
+    from geogait.design import planning
+    from geogait.output import scenarios as scn
 
     if args.record:
         sc = scn.path_following(smoke=args.smoke, path=args.path, closed_loop=args.closed_loop,
@@ -213,11 +213,11 @@ def cmd_follow(args) -> int:
     else:
         _print_run(res)
     if args.record:
-        from .cli_record import _out_path, _size
-        from .recording import record
+        from geogait.cli.common import recording_path, human_size
+        from geogait.output.recording import record
 
-        path = record(sc, _out_path(args.out, sc.name))
-        print(f"wrote {path} ({_size(path.stat().st_size)})",
+        path = record(sc, recording_path(args.out, sc.name))
+        print(f"wrote {path} ({human_size(path.stat().st_size)})",
               file=sys.stderr if args.json else sys.stdout)
     return 0
 

@@ -1,6 +1,6 @@
 """Rerun recordings of gait scenarios (rerun only; every number comes from the library).
 
-:func:`record` writes one :class:`~geogait.scenarios.Scenario` to an ``.rrd`` file,
+:func:`record` writes one :class:`~geogait.output.scenarios.Scenario` to an ``.rrd`` file,
 headless (no viewer, no display, nothing global touched: each call uses its own
 :class:`rerun.RecordingStream`).  A recording holds
 
@@ -32,12 +32,12 @@ so an interrupted run never leaves a half-written file under the final name.
 :func:`check_recording` validates a file.
 
 The drawn geometry (world outline, footholds, stance paths) comes from
-:mod:`geogait.plotting.geometry` (numpy only) and the contour lines of ``F`` from
-:meth:`geogait.stance.StancePair.level_contours`, as in the book's figures and
+:mod:`geogait.output.geometry` (numpy only) and the contour lines of ``F`` from
+:meth:`geogait.mechanics.stance.StancePair.level_contours`, as in the book's figures and
 animations; :func:`gait_seconds`, :func:`gait_phase` and :func:`growing` shape them
 into rerun's columns.
 
->>> import tempfile, geogait.scenarios as scn
+>>> import tempfile, geogait.output.scenarios as scn
 >>> with tempfile.TemporaryDirectory() as d:
 ...     p = record(scn.get("forward_trot", smoke=True), Path(d) / "trot.rrd")
 ...     info = check_recording(p)
@@ -56,10 +56,10 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from . import __version__ as GEOGAIT_VERSION
-from ._io import atomic_paths
-from .errors import RecordingError, ShapeInputError
-from .plotting.geometry import stance_paths, world_geometry
+from geogait._version import __version__ as GEOGAIT_VERSION
+from geogait._io import atomic_paths
+from geogait.errors import RecordingError, ShapeInputError
+from geogait.output.geometry import stance_paths, world_geometry
 
 __all__ = [
     "record",
@@ -457,7 +457,7 @@ TRACKING = {"cross_track": (214, 39, 40), "heading": (31, 119, 180)}
 def log_following(rec, following, n_per_cycle: int) -> None:
     """A path-following run: the reference path and targets, planned and executed cycle ends.
 
-    ``following`` is a :class:`~geogait.planning.FollowResult` whose cycle ``k`` spans the
+    ``following`` is a :class:`~geogait.design.planning.FollowResult` whose cycle ``k`` spans the
     samples ``k * n_per_cycle ... (k + 1) * n_per_cycle``.  Everything temporal is logged at
     the cycle ends only (step ``k * n_per_cycle``, cycle ``k``): the plan for cycle ``k`` is
     made at its start, so its planned end appears then; the executed pose ``k`` when the
@@ -597,7 +597,7 @@ def record_trajectory(
 
 
 def record(scenario, path=None, out_dir="build/recordings") -> Path:
-    """Record a :class:`~geogait.scenarios.Scenario` (default path ``<out_dir>/<name>.rrd``)."""
+    """Record a :class:`~geogait.output.scenarios.Scenario` (default path ``<out_dir>/<name>.rrd``)."""
     path = Path(out_dir) / f"{scenario.name}.rrd" if path is None else Path(path)
     return record_trajectory(
         scenario.trajectory,

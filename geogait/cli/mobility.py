@@ -7,7 +7,7 @@ reports on its one error path (one line, exit status 2).
 * ``mobility [--body aspect=A,hind_ratio=H,hip_angle=P] [--gait trot] [--json]`` -- the
   mobility metrics of one body (:func:`geogait.mobility.metrics`);
 * ``sweep [--grid N] [--angles M] [--gaits trot,bound] [--workers K | --scheduler ADDRESS]
-  --out FILE`` -- the sweep over body shapes on Dask (:func:`geogait.sweep.sweep`); rerun
+  --out FILE`` -- the sweep over body shapes on Dask (:func:`geogait.mobility.sweep.sweep`); rerun
   the same command to resume an interrupted sweep.
 
 >>> import argparse
@@ -24,8 +24,8 @@ from __future__ import annotations
 import json
 import math
 
-from .errors import InputRangeError, UnknownNameError
-from .gaits import GAIT_PAIRS
+from geogait.errors import InputRangeError, UnknownNameError
+from geogait.gaits.subgaits import GAIT_PAIRS
 
 __all__ = ["add_parsers", "cmd_mobility", "cmd_sweep", "parse_body"]
 
@@ -38,7 +38,7 @@ def parse_body(text: str) -> dict:
     Raises
     ------
     UnknownNameError
-        A key that is not a :class:`~geogait.mobility.Body` parameter.
+        A key that is not a :class:`~geogait.mobility.metrics.Body` parameter.
     InputRangeError
         An item not of the form ``key=number``.
     """
@@ -76,7 +76,7 @@ def _json_value(v):
 
 
 def cmd_mobility(args) -> int:
-    from . import mobility
+    from geogait.mobility import metrics as mobility
 
     body = mobility.Body(**parse_body(args.body))
     m = mobility.metrics(body, gait=args.gait)
@@ -96,7 +96,7 @@ def cmd_mobility(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from . import sweep
+    from geogait.mobility import sweep
 
     grid = sweep.default_grid(args.grid, args.angles, _gait_list(args.gaits))
     try:

@@ -2,7 +2,7 @@ r"""One stance pair ``S_ij``: two feet pinned, the other legs in the air.
 
 The reduced shape is ``alpha = (alpha_i, alpha_j)``, an array shaped ``(..., 2)``.
 Everything here is evaluated vectorised over leading axes and in closed form;
-flows along the level sets of ``F`` live in :mod:`geogait.flows`.
+flows along the level sets of ``F`` live in :mod:`geogait.mechanics.flows`.
 
 Quantities (paper Sec. II-B to II-D, conventions C3 to C5):
 
@@ -30,9 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import se2
-from ._arrays import as_count, as_last, as_scalar
-from .errors import (
+from geogait.mechanics import se2
+from geogait._arrays import as_count, as_last, as_scalar
+from geogait.errors import (
     InputRangeError,
     LevelSetError,
     ShapeInputError,
@@ -40,7 +40,7 @@ from .errors import (
     SwingLimitError,
     UnknownNameError,
 )
-from .tolerances import LEVEL_TOL, SINGULAR_TOL, WINDOW_SLACK
+from geogait.tolerances import LEVEL_TOL, SINGULAR_TOL, WINDOW_SLACK
 
 __all__ = ["StancePair", "CriticalPoint"]
 
@@ -93,7 +93,7 @@ def _dot(u, v):
 
 
 class StancePair:
-    """The stance pair ``S_ij`` of a :class:`~geogait.systems.System`.
+    """The stance pair ``S_ij`` of a :class:`~geogait.mechanics.systems.System`.
 
     Parameters
     ----------
@@ -117,7 +117,7 @@ class StancePair:
     """
 
     def __init__(self, system, i: int, j: int):
-        from .systems import System
+        from geogait.mechanics.systems import System
 
         if not isinstance(system, System):
             raise ShapeInputError(
@@ -490,7 +490,7 @@ class StancePair:
         :math:`\theta = \arg d(\alpha_s) - \arg d(\alpha_e)` and
         :math:`(x, y) = \bar p(\alpha_s) - R(\theta)\,\bar p(\alpha_e)`, where
         :math:`\bar p` is the midpoint of the pinned feet.  This equals integrating
-        ``xi = -A alpha_dot`` along the level set (:func:`geogait.flows.integrate_stance`)
+        ``xi = -A alpha_dot`` along the level set (:func:`geogait.mechanics.flows.integrate_stance`)
         as long as the body turns by less than pi, which holds inside the swing limits.
 
         Examples
@@ -498,7 +498,7 @@ class StancePair:
         >>> import geogait as gg
         >>> s = gg.four_bar().stance(1, 2)
         >>> a0 = np.array([0.5, 0.2]); a1 = s.flow(a0, -0.7)
-        >>> np.allclose(s.stance_displacement(a0, a1), gg.flows.integrate_stance(s, a0, -0.7)[1])
+        >>> np.allclose(s.stance_displacement(a0, a1), gg.mechanics.flows.integrate_stance(s, a0, -0.7)[1])
         True
         """
         a0 = as_last(alpha_start, 2, "alpha_start")
@@ -519,14 +519,14 @@ class StancePair:
 
     # ------------------------------------------------------------------ flows (see flows.py)
     def flow(self, alpha0, t, **kw):
-        """``Phi^t(alpha0)``: flow along ``DeltaAlpha_F`` for (signed) arc length ``t``; see :func:`geogait.flows.flow`."""
-        from .flows import flow
+        """``Phi^t(alpha0)``: flow along ``DeltaAlpha_F`` for (signed) arc length ``t``; see :func:`geogait.mechanics.flows.flow`."""
+        from geogait.mechanics.flows import flow
 
         return flow(self, alpha0, t, **kw)
 
     def level_set(self, alpha0):
-        """The closed level curve of ``F`` through ``alpha0``; see :class:`geogait.flows.LevelCurve`."""
-        from .flows import LevelCurve
+        """The closed level curve of ``F`` through ``alpha0``; see :class:`geogait.mechanics.flows.LevelCurve`."""
+        from geogait.mechanics.flows import LevelCurve
 
         a0 = as_last(alpha0, 2, "alpha0")
         if a0.shape != (2,):
@@ -541,12 +541,12 @@ class StancePair:
     def level_contours(self, n_levels: int = 10, n_points: int = 400, grid: int = 41):
         """Contour lines of ``F`` in the swing window, computed once per pair and arguments.
 
-        See :func:`geogait.flows.level_contours`; returns a
-        :class:`~geogait.flows.LevelContours`.
+        See :func:`geogait.mechanics.flows.level_contours`; returns a
+        :class:`~geogait.mechanics.flows.LevelContours`.
         """
-        from .flows import level_contours
+        from geogait.mechanics.flows import level_contours
 
-        from .flows import check_contour_counts
+        from geogait.mechanics.flows import check_contour_counts
 
         key = check_contour_counts(n_levels, n_points, grid)
         if key not in self._contours:
@@ -554,7 +554,7 @@ class StancePair:
         return self._contours[key]
 
     def reference_point(self, F_level=None, near=(0.0, 0.0)):
-        """Shape on the theta-panel's zero contour at level ``F_level``; see :func:`geogait.flows.reference_point`."""
-        from .flows import reference_point
+        """Shape on the theta-panel's zero contour at level ``F_level``; see :func:`geogait.mechanics.flows.reference_point`."""
+        from geogait.mechanics.flows import reference_point
 
         return reference_point(self, F_level=F_level, near=near)

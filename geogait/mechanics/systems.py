@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._arrays import as_float, as_last, finite
-from .errors import InputRangeError, ShapeInputError, UnknownLegError
+from geogait._arrays import as_float, as_last, finite
+from geogait.errors import InputRangeError, ShapeInputError, UnknownLegError
 
 __all__ = ["Leg", "System", "four_bar", "rigid_quadruped", "sprawled_quadruped"]
 
@@ -190,12 +190,12 @@ class System:
         return np.array([leg.limits for leg in self.legs])
 
     def stance(self, i: int, j: int):
-        """The stance pair ``S_ij`` (feet i, j pinned), a :class:`~geogait.stance.StancePair`.
+        """The stance pair ``S_ij`` (feet i, j pinned), a :class:`~geogait.mechanics.stance.StancePair`.
 
         Raises :class:`~geogait.errors.UnknownLegError` for a leg the system does not have
         and :class:`~geogait.errors.InputRangeError` when ``i == j``.
         """
-        from .stance import StancePair
+        from geogait.mechanics.stance import StancePair
 
         self.leg(i), self.leg(j)  # raise UnknownLegError before the cache is consulted
         cache = self.__dict__.setdefault("_stances", {})

@@ -13,7 +13,7 @@ The stance (phase ``tau`` in ``[0, pi]``, both feet pinned) follows the level se
 from ``alpha_0`` to ``alpha_pi``; the swing (``[pi, 2 pi]``, no contact, no body
 motion) retraces it.  Because each stance is holonomic, the subgait's displacement
 ``z`` depends only on its two end shapes, and it is computed in closed form
-(:meth:`~geogait.stance.StancePair.stance_displacement`).
+(:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
 
 A **two-beat gait** (trot ``S13 <-> S24``, bound ``S12 <-> S34``, pace
 ``S23 <-> S14``) stands its first pair during ``[0, pi]`` and its second during
@@ -36,12 +36,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import se2
-from ._arrays import as_count, as_float, as_last, as_scalar, finite
-from .errors import InputRangeError, ShapeInputError, UnknownNameError
-from .flows import flow, integrate_stance
-from .systems import rigid_quadruped
-from .tolerances import ROTATION_ZERO
+from geogait.mechanics import se2
+from geogait._arrays import as_count, as_float, as_last, as_scalar, finite
+from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError
+from geogait.mechanics.flows import flow, integrate_stance
+from geogait.mechanics.systems import rigid_quadruped
+from geogait.tolerances import ROTATION_ZERO
 
 __all__ = [
     "GAIT_PAIRS",
@@ -82,7 +82,7 @@ MAX_QUADRATURE = 1000
 #: Default reference shapes of each gait's two pairs (the paper fixes only the trot's).
 #: ``("zero_theta", start, level_of)``: the theta-panel zero nearest ``start`` on a level set
 #: of F, the level through ``level_of`` (through ``start`` when None), found by
-#: :func:`geogait.flows.reference_point` (every gait's pairs use this rule).
+#: :func:`geogait.mechanics.flows.reference_point` (every gait's pairs use this rule).
 #:
 #: * trot: the origin of each ``B_ij`` (on the zero contour, as in the paper).
 #: * bound: the origin is the singular maximum of F, so we choose the level through
@@ -206,7 +206,7 @@ def subgait_displacement(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=
     """Exact displacements ``z`` of many subgaits of one pair at once (the fast evaluator).
 
     The stance ends of :func:`stance_ends`, then the closed-form holonomy
-    (:meth:`~geogait.stance.StancePair.stance_displacement`).
+    (:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
 
     Parameters
     ----------
@@ -249,7 +249,7 @@ def _broadcast(*arrays):
 
 
 def _check_stance(stance) -> None:
-    from .stance import StancePair
+    from geogait.mechanics.stance import StancePair
 
     if not isinstance(stance, StancePair):
         raise ShapeInputError(
@@ -266,7 +266,7 @@ def _check_gait(name) -> None:
 
 def _gait_stances(name, system, alpha_star):
     """The system, the two stance pairs and their reference shapes of gait ``name``."""
-    from .systems import System
+    from geogait.mechanics.systems import System
 
     _check_gait(name)
     system = rigid_quadruped() if system is None else system
@@ -463,7 +463,7 @@ class TwoBeatGait:
         Scaling and sliding inputs of the first and second subgait, e.g.
         ``u1 = (u1_13, u1_24)`` for a trot.  Each in ``[-1, 1]``.
     system : System, optional
-        The rigid quadruped by default; any :func:`~geogait.systems.sprawled_quadruped`.
+        The rigid quadruped by default; any :func:`~geogait.mechanics.systems.sprawled_quadruped`.
     t0, tpi, sigma : float
     alpha_star : pair of arrays shaped (2,), optional
         Reference shapes; found automatically by default.
@@ -703,7 +703,7 @@ def composite(steps, n_per_cycle: int = 200, g0=None) -> Trajectory:
     )
 
 
-def _subgait_pair(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=None, t0=T0[0],
+def subgait_pair(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=None, t0=T0[0],
                   tpi=T0[1], sigma=SIGMA, alpha_star=None, allow_out_of_range=False):
     """Checked inputs -> the two subgaits' displacements ``(z_a, z_b)``, each ``(..., 3)``."""
     system, stances, alpha_star = _gait_stances(name, system, alpha_star)
@@ -749,7 +749,7 @@ def cycle_displacement(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=N
     >>> z.shape, bool(np.allclose(z[0], TwoBeatGait("trot").net_displacement(), atol=1e-12))
     ((2, 3), True)
     """
-    return se2.compose(*_subgait_pair(name, u1a, u1b, u2a, u2b, system, t0, tpi, sigma,
+    return se2.compose(*subgait_pair(name, u1a, u1b, u2a, u2b, system, t0, tpi, sigma,
                                       alpha_star, allow_out_of_range))
 
 

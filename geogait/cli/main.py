@@ -14,11 +14,11 @@ Commands
 ``gaits``
     The labelled gaits 1-15 of ``data/gaits.json``.
 ``audit``
-    Every published reading beside the emulated and the exact value (:mod:`geogait.audit`).
+    Every published reading beside the emulated and the exact value (:mod:`geogait.audit.emulation`).
 ``record``, ``replay``
-    Rerun recordings (:mod:`geogait.cli_record`).
+    Rerun recordings (:mod:`geogait.cli.record`).
 ``schedule``, ``inverse``, ``follow``
-    Gain schedules, inverse gait design and path following (:mod:`geogait.cli_planning`).
+    Gain schedules, inverse gait design and path following (:mod:`geogait.cli.planning`).
 
 Every command has ``--help``. Every command reports errors the same way (:data:`EXIT_CODES`,
 also shown by ``--help``): one line ``geogait: error: <message>`` on stderr.
@@ -33,8 +33,8 @@ sub-parsers and by raising, never printing, its errors)
   is an argument error naming the option.
 * :func:`count` -- ``type=count(lo, hi)`` for whole numbers with bounds (a grid size, a
   number of samples, a port): the bound is in the message, so that work a request may ask
-  for is bounded before any is done (:data:`geogait.control.MAX_GRID`,
-  :data:`geogait.gaits.MAX_SAMPLES`).
+  for is bounded before any is done (:data:`geogait.gaits.control.MAX_GRID`,
+  :data:`geogait.gaits.subgaits.MAX_SAMPLES`).
 * :func:`check_out_path` -- call it on an ``--out`` before computing: a missing or
   read-only folder, or a path that is a folder, is a bad argument (exit 2) naming the
   user's path.
@@ -60,184 +60,26 @@ trot S13 <-> S24   u1 = (1, 1)   u2 = (-0.1, -0.5)
 from __future__ import annotations
 
 import argparse
-import io
 import json
-import math
 import re
 import sys
-from pathlib import Path
 
 import numpy as np
 
-from . import __version__, control, se2
-from ._io import atomic_write
-from ._io import check_out_path as _check_out_path
-from .errors import GeogaitError, InputRangeError
-from .gaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGait
+from geogait._version import __version__
+from geogait.gaits import control
+from geogait.mechanics import se2
+from geogait.errors import GeogaitError, InputRangeError
+from geogait.gaits.subgaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGait
+from geogait.cli.common import (
+    API_TO_CLI, EXIT_CODES, PROG, PROGRESS_GAITS, Parser, clean_zero, format_pose, json_float,
+    write_csv, add_gait_args, check_out_path, count, parse_labels,
+    write_output,
+)
 
-__all__ = ["main", "build_parser", "add_gait_args", "parse_labels", "displacement_report",
-           "EXIT_CODES", "Parser", "number", "count", "check_out_path", "write_output",
-           "API_TO_CLI", "MAX_LABELS", "AUDIT_KEYS"]
-
-PROG = "geogait"
-#: How every command ends, documented here once (and shown by ``--help``).
-EXIT_CODES = ("exit status: 0 done; 2 bad arguments or input (one line 'geogait: error: "
-              "...' on stderr says what to change, checked before any work); 1 a file could "
-              "not be read or written; 130 interrupted (Ctrl-C; nothing half-written is left)")
-#: Library wording -> command-line wording, applied to every error message of a command that
-#: has the flag (and the hint in parentheses dropped where it has not).
-API_TO_CLI = {"allow_out_of_range=True": "--allow-out-of-range"}
-#: Most labels ``--labels`` may expand to (``1-1000000000`` is refused, not expanded).
-MAX_LABELS = 1000
-#: A field of at least this many gaits says on stderr that it is computing (about 1 s).
-PROGRESS_GAITS = 40_000
-#: A number in any notation Python's float() reads, with a leading minus sign: argparse
-#: would otherwise take ``-1e-1`` or ``-inf`` for an option.
-_NEGATIVE_NUMBER = re.compile(
-    r"^-(\d+\.?\d*(e[+-]?\d+)?|\.\d+(e[+-]?\d+)?|inf(inity)?|nan)$", re.IGNORECASE)
+__all__ = ["main", "build_parser", "displacement_report", "AUDIT_KEYS"]
 
 
-class Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line on stderr, exit status 2 (EXIT_CODES).
-
-    Every sub-parser made by its ``add_subparsers().add_parser`` is one too.  Negative
-    numbers in any notation are values.
-
-    >>> p = Parser(prog="demo"); _ = p.add_argument("--x", nargs=2, type=float)
-    >>> p.parse_args(["--x", "-1e-1", "-inf"]).x
-    [-0.1, -inf]
-    """
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = _NEGATIVE_NUMBER
-
-    def error(self, message):  # noqa: D102 - argparse API
-        message = " ".join(str(message).split())  # one line, whatever the user typed
-        self.exit(2, f"{PROG}: error: {message} (see {self.prog} --help)\n")
-
-
-_Parser = Parser  # the name other modules used before
-
-
-def number(text: str) -> float:
-    """``type=`` of a numeric option: a finite float in any notation (``-1e-1``, ``.5``).
-
-    >>> number("-1e-1")
-    -0.1
-    >>> number("-inf")
-    Traceback (most recent call last):
-    ...
-    argparse.ArgumentTypeError: expected a finite number; got '-inf'
-    """
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number; got {text!r}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"expected a finite number; got {text!r}")
-    return v
-
-
-def count(lo: int = 1, hi: int | None = None, what: str = ""):
-    """``type=count(lo, hi)``: a whole number in ``[lo, hi]``; the bound is in the message.
-
-    >>> count(2, 1001)("41")
-    41
-    >>> count(2, 1001, "points per axis")("100000")
-    Traceback (most recent call last):
-    ...
-    argparse.ArgumentTypeError: must be at most 1001 points per axis; got 100000
-    """
-    unit = f" {what}" if what else ""
-
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number; got {text!r}") from None
-        if v < lo:
-            raise argparse.ArgumentTypeError(f"must be at least {lo}{unit}; got {v}")
-        if hi is not None and v > hi:
-            raise argparse.ArgumentTypeError(f"must be at most {hi}{unit}; got {v}")
-        return v
-
-    parse.__name__ = "count"  # argparse names the type in "invalid count value"
-    return parse
-
-
-def check_out_path(path, suffixes=None, make_parents: bool = False) -> Path:
-    """Check an ``--out`` before any work (see :func:`geogait._io.check_out_path`).
-
-    Raises :class:`~geogait.errors.OutputPathError` (exit 2) for a missing or read-only
-    folder, a path that is a folder, or a wrong file ending; the message names ``path``.
-    """
-    return _check_out_path(path, suffixes=suffixes, make_parents=make_parents, what="--out")
-
-
-def write_output(path, write) -> Path:
-    """Write ``path`` atomically with ``write(fileobj)``; an OS error names ``path`` (exit 1)."""
-    return atomic_write(path, write)
-
-
-# --------------------------------------------------------------------------- helpers
-def parse_labels(text: str) -> list:
-    """Parse a label list such as ``"4-15"``, ``"1,3,5"`` or ``"1-3,7"``.
-
-    >>> parse_labels("4-7,9")
-    [4, 5, 6, 7, 9]
-    """
-    out = []
-    try:
-        for part in text.split(","):
-            if "-" in part.strip()[1:]:
-                lo, hi = part.split("-", 1)
-                lo, hi = int(lo), int(hi)
-                if hi - lo + 1 > MAX_LABELS - len(out):
-                    raise argparse.ArgumentTypeError(
-                        f"{text!r} names more than {MAX_LABELS} labels")
-                out.extend(range(lo, hi + 1))
-            else:
-                out.append(int(part))
-            if len(out) > MAX_LABELS:
-                raise argparse.ArgumentTypeError(f"{text!r} names more than {MAX_LABELS} labels")
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"labels must look like '4-15' or '1,2,3'; got {text!r}") from None
-    if not out:
-        raise argparse.ArgumentTypeError(f"no labels in {text!r}")
-    return out
-
-
-def _clean(v, zero: float = 1e-12) -> float:
-    """A float for human output: rounding noise below ``zero`` printed as 0."""
-    v = float(v)
-    return 0.0 if abs(v) < zero else v
-
-
-def _fmt_pose(z) -> str:
-    x, y, th = (_clean(v) for v in z)
-    return f"x = {x:+.6f}  y = {y:+.6f}  theta = {th:+.6f} rad"
-
-
-def _json_float(v):
-    v = float(v)
-    return v if np.isfinite(v) else None
-
-
-def _write_csv(path, header, rows, fmt):
-    """CSV text with a header row to ``path`` (atomically) or to stdout when ``path`` is None."""
-    buf = io.StringIO()
-    buf.write(",".join(header) + "\n")
-    np.savetxt(buf, rows, delimiter=",", fmt=fmt)
-    text = buf.getvalue()
-    if path is None:
-        sys.stdout.write(text)
-    else:
-        write_output(path, lambda f: f.write(text.encode()))
-
-
-# --------------------------------------------------------------------------- displacement
 def displacement_report(gait: TwoBeatGait, cycles: int = 1) -> dict:
     """The ``displacement`` command's result as a JSON-ready dict.
 
@@ -261,7 +103,7 @@ def displacement_report(gait: TwoBeatGait, cycles: int = 1) -> dict:
         "net_displacement_cycles": [float(v) for v in gait.net_displacement(cycles=int(cycles))],
         "subgaits": {names[0]: [float(v) for v in za], names[1]: [float(v) for v in zb]},
         "sum_approximation": [float(v) for v in gait.sum_approximation()],
-        "turning_radius": _json_float(r),
+        "turning_radius": json_float(r),
     }
 
 
@@ -280,11 +122,11 @@ def cmd_displacement(args) -> int:
     r = rep["turning_radius"]
     lines = [
         f"{rep['gait']} {na} <-> {nb}   u1 = ({u1[0]:g}, {u1[1]:g})   u2 = ({u2[0]:g}, {u2[1]:g})",
-        f"{'net displacement per cycle':33}{_fmt_pose(rep['net_displacement'])}",
-        f"{'after %d cycle(s)' % rep['cycles']:33}{_fmt_pose(rep['net_displacement_cycles'])}",
-        f"{f'subgait {na}':33}{_fmt_pose(za)}",
-        f"{f'subgait {nb}':33}{_fmt_pose(zb)}",
-        f"{'sum approximation (paper eq. 11)':33}{_fmt_pose(rep['sum_approximation'])}",
+        f"{'net displacement per cycle':33}{format_pose(rep['net_displacement'])}",
+        f"{'after %d cycle(s)' % rep['cycles']:33}{format_pose(rep['net_displacement_cycles'])}",
+        f"{f'subgait {na}':33}{format_pose(za)}",
+        f"{f'subgait {nb}':33}{format_pose(zb)}",
+        f"{'sum approximation (paper eq. 11)':33}{format_pose(rep['sum_approximation'])}",
         f"{'turning radius (paper eq. 16)':33}" + ("inf (no rotation)" if r is None else f"{r:+.6f}"),
     ]
     print("\n".join(lines))
@@ -315,7 +157,7 @@ def cmd_field(args) -> int:
         f = control.sliding_field(args.gait, u1=fixed, grid=args.grid, **allow)
     if kind == ".csv":
         rows = np.c_[f.a.ravel(), f.b.ravel(), f.z.reshape(-1, 3)]
-        _write_csv(out, ["u_a", "u_b", "x", "y", "theta"], rows, "%.17g")
+        write_csv(out, ["u_a", "u_b", "x", "y", "theta"], rows, "%.17g")
     else:
         meta = {"geogait_version": __version__, "gait": f.gait, "subspace": f.subspace,
                 "grid": int(f.a.shape[0]), "fixed": list(f.fixed),
@@ -346,7 +188,7 @@ def cmd_trajectory(args) -> int:
               + [f"contact_{k + 1}" for k in range(nl)])
     rows = np.c_[tr.tau, tr.cycle, tr.pose, tr.alpha, tr.contact.astype(int)]
     fmt = ["%.17g", "%d"] + ["%.17g"] * (3 + nl) + ["%d"] * nl
-    _write_csv(args.out, header, rows, fmt)
+    write_csv(args.out, header, rows, fmt)
     if args.out is not None:
         print(f"wrote {args.out} ({len(tr)} samples)", file=sys.stderr)
     return 0
@@ -373,7 +215,7 @@ AUDIT_KEYS = ("id", "published", "emulated", "emulated_default_tol", "exact", "v
 
 
 def cmd_audit(args) -> int:
-    from . import audit
+    from geogait.audit import emulation as audit
 
     n = len(audit.load_published(args.published))
     print(f"auditing {n} published readings (emulated, at ode45 tolerances, exact) ...",
@@ -389,38 +231,13 @@ def cmd_audit(args) -> int:
         vals = [v if isinstance(v, list) else [v] * width for v in (r[c] for c in cols)]
         for k, (p, *rest) in enumerate(zip(*vals)):
             name = r["id"] if k == 0 else ""
-            rest = "".join(" " * 11 if v is None else f" {_clean(v):11.6f}" for v in rest)
+            rest = "".join(" " * 11 if v is None else f" {clean_zero(v):11.6f}" for v in rest)
             print(f"{name:<22} {p:>10g}{rest}")
         print(f"{'':<22} verdict: {r['verdict']}")
     return 0
 
 
 # --------------------------------------------------------------------------- parser
-_positive_int = count(1)
-
-
-def add_gait_args(p, *, gait="trot", gait_help="two-beat gait (default: trot = S13 <-> S24)",
-                  scale=(1.0, 1.0), slide=(0.0, 0.0), cycles=1, allow_out_of_range=True):
-    """Add ``--gait``, ``--scale``, ``--slide`` (and ``--cycles``, ``--allow-out-of-range``).
-
-    ``scale``/``slide``/``cycles`` are the defaults; ``scale``/``slide`` None leaves the
-    command to choose, ``cycles`` None adds no ``--cycles``.
-    """
-    p.add_argument("--gait", default=gait, choices=sorted(GAIT_PAIRS), help=gait_help)
-    for flag, what, u, default in (("--scale", "scaling", "U1", scale),
-                                   ("--slide", "sliding", "U2", slide)):
-        shown = "see the description" if default is None else " ".join(f"{v:g}" for v in default)
-        p.add_argument(flag, nargs=2, type=number, metavar=(u + "A", u + "B"), default=default,
-                       help=f"{what} inputs {u.lower()} of the two subgaits, each in [-1, 1] "
-                       f"(default: {shown})")
-    if cycles is not None:
-        p.add_argument("--cycles", type=_positive_int, default=cycles,
-                       help=f"number of cycles (default {cycles})")
-    if allow_out_of_range:
-        p.add_argument("--allow-out-of-range", action="store_true",
-                       help="permit inputs outside [-1, 1]")
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The ``geogait`` argument parser with all subcommands."""
     parser = Parser(prog=PROG, description="Exact geometric gait design for sprawled quadrupeds "
@@ -480,7 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default: that file, the paper's readings with their provenance)")
     p.set_defaults(func=cmd_audit)
 
-    from . import cli_mobility, cli_planning, cli_record  # they import this module
+    from geogait.cli import mobility as cli_mobility
+    from geogait.cli import planning as cli_planning
+    from geogait.cli import record as cli_record  # they import this module
 
     cli_record.add_parsers(sub)
     cli_mobility.add_parsers(sub)

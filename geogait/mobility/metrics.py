@@ -30,9 +30,9 @@ metric                    definition (per gait cycle, exact group product ``z = 
 
 The paper (Sec. V) says that for longer hind limbs the scaling input should scale
 ``(t0, tpi)`` by the limb-length ratio to keep a pure translation; ``pure_ratio`` against
-``limb_ratio`` tests that (:func:`geogait.sweep.hind_limb_claim` over a sweep).  The reference
-shapes are the library's (:data:`geogait.gaits.REFERENCE_NEAR`, the finder
-:func:`geogait.flows.reference_point`); a body for which the finder fails raises its named
+``limb_ratio`` tests that (:func:`geogait.mobility.sweep.hind_limb_claim` over a sweep).  The reference
+shapes are the library's (:data:`geogait.gaits.subgaits.REFERENCE_NEAR`, the finder
+:func:`geogait.mechanics.flows.reference_point`); a body for which the finder fails raises its named
 error.
 
 How the optima are found: the feasible inputs (stance paths inside the swing window, see
@@ -48,8 +48,8 @@ by Newton's method inside a sign-change bracket, to about ``1e-13`` in arc lengt
 rounding of the rotation).
 
 Every displacement comes from the exact closed-form stance holonomy; the level curves are
-built by ``geogait._fastcurve`` (``method="fast"``, the default, 10-40 times faster to
-build) or by the library's :class:`~geogait.flows.LevelCurve` (``method="library"``); both
+built by ``geogait.mechanics.walk`` (``method="fast"``, the default, 10-40 times faster to
+build) or by the library's :class:`~geogait.mechanics.flows.LevelCurve` (``method="library"``); both
 agree to about ``1e-11``.
 
 A stance path that leaves the swing window is infeasible: inputs are searched only where both
@@ -67,12 +67,13 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from . import _fastcurve, se2
-from ._arrays import finite
-from .errors import InputRangeError, UnknownNameError
-from .gaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, stance_arc, turning_radius
-from .systems import System, sprawled_quadruped
-from .tolerances import ROTATION_ZERO, TRANSLATION_ZERO
+from geogait.mechanics import walk as _fastcurve
+from geogait.mechanics import se2
+from geogait._arrays import finite
+from geogait.errors import InputRangeError, UnknownNameError
+from geogait.gaits.subgaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, stance_arc, turning_radius
+from geogait.mechanics.systems import System, sprawled_quadruped
+from geogait.tolerances import ROTATION_ZERO, TRANSLATION_ZERO
 
 __all__ = ["Body", "GaitEvaluator", "Mobility", "metrics", "check_settings", "METHODS", "RADII"]
 
@@ -177,7 +178,7 @@ class Body:
         return (f, f, h, h)
 
     def system(self) -> System:
-        """This body as a :func:`~geogait.systems.sprawled_quadruped` (a new system each call)."""
+        """This body as a :func:`~geogait.mechanics.systems.sprawled_quadruped` (a new system each call)."""
         name = (f"body(aspect={self.aspect:g}, hind_ratio={self.hind_ratio:g}, "
                 f"hip_angle={self.hip_angle:g})")
         return sprawled_quadruped(self.hips(), self.lengths(), (-self.swing, self.swing), name)
@@ -205,8 +206,8 @@ class GaitEvaluator:
     """Exact per-cycle displacements of one gait of one system, over arrays of inputs.
 
     Builds the two reference shapes and level curves once (the library's reference finder
-    :data:`~geogait.gaits.REFERENCE_NEAR`, or the same search done by
-    ``geogait._fastcurve``), then evaluates the stance ends of paper eq. 13-14 on the level
+    :data:`~geogait.gaits.subgaits.REFERENCE_NEAR`, or the same search done by
+    ``geogait.mechanics.walk``), then evaluates the stance ends of paper eq. 13-14 on the level
     curves and the closed-form holonomy, vectorised, and composes the two subgaits on SE(2).
 
     Parameters
@@ -565,7 +566,7 @@ def _pure_tpi(ev, k, strides):
     """
     lo, hi = ev.windows[k]
     t = np.asarray(strides, dtype=float)
-    pair = _fastcurve._Pair(ev.stances[k])
+    pair = _fastcurve.PairWalk(ev.stances[k])
 
     def theta(tpi):
         return ev.subgait(k, 1.0, 0.0, t0=t[:, None], tpi=tpi)[0][..., 2]

@@ -2,7 +2,7 @@ r"""Inverse gait design, the reachable set, and receding-horizon path following.
 
 A two-beat gait maps its four inputs ``u = (u1_a, u1_b, u2_a, u2_b)`` in ``[-1, 1]^4`` to
 the displacement per cycle ``z(u) = z_a(u1_a, u2_a) * z_b(u1_b, u2_b)`` in SE(2)
-(:mod:`geogait.schedule`).  This module runs that map backwards and uses it to follow paths.
+(:mod:`geogait.design.schedule`).  This module runs that map backwards and uses it to follow paths.
 
 * :func:`inverse` -- inputs whose exact displacement is a target ``z*`` (to 1e-10).  Four
   inputs and three targets leave a one-parameter family of solutions; the **rule** is
@@ -23,7 +23,7 @@ the displacement per cycle ``z(u) = z_a(u1_a, u2_a) * z_b(u1_b, u2_b)`` in SE(2)
   against a robot whose every cycle slips (:class:`SlipModel`, seeded).
 
 The solver (:func:`inverse`) is sequential quadratic programming on the exact model
-(:class:`~geogait.schedule.GaitModel`, with its closed-form Jacobian).  Each iteration
+(:class:`~geogait.design.schedule.GaitModel`, with its closed-form Jacobian).  Each iteration
 linearises ``z(u) = z*``; its solutions form a line ``u + d_p + t n`` (``d_p`` the
 least-norm correction, ``n`` the unit null vector of the 3 x 4 Jacobian), and the step
 minimises the effort along that line inside the box, with the effort's curvature along the
@@ -57,12 +57,12 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 from scipy.spatial import cKDTree
 
-from . import se2
-from ._arrays import as_last, finite
-from .errors import InputRangeError, ShapeInputError, UnknownNameError, UnreachableError
-from .gaits import SIGMA, T0, subgait_displacement
-from .schedule import GaitModel, Schedule, _gait_parts
-from .gaits import GAIT_PAIRS
+from geogait.mechanics import se2
+from geogait._arrays import as_last, finite
+from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError, UnreachableError
+from geogait.gaits.subgaits import SIGMA, T0, subgait_displacement
+from geogait.design.schedule import GaitModel, Schedule, gait_parts
+from geogait.gaits.subgaits import GAIT_PAIRS
 
 __all__ = [
     "InverseDesign",
@@ -97,14 +97,14 @@ N_SEEDS = {"trot": 3, "bound": 6, "pace": 3}
 # ---------------------------------------------------------------------------- models
 @functools.lru_cache(maxsize=None)
 def default_schedule(gait: str = "trot") -> Schedule:
-    """The default :class:`~geogait.schedule.Schedule` of ``gait`` (17 x 17, bicubic, float32; cached)."""
+    """The default :class:`~geogait.design.schedule.Schedule` of ``gait`` (17 x 17, bicubic, float32; cached)."""
     if gait not in GAIT_PAIRS:
         raise UnknownNameError(f"unknown gait {gait!r}; choose one of {sorted(GAIT_PAIRS)}")
     return Schedule.build(gait)
 
 
 def default_model(gait: str = "trot") -> GaitModel:
-    """The exact :class:`~geogait.schedule.GaitModel` of ``gait`` with the fiducial parameters (cached)."""
+    """The exact :class:`~geogait.design.schedule.GaitModel` of ``gait`` with the fiducial parameters (cached)."""
     return default_schedule(gait).model()
 
 
@@ -739,7 +739,7 @@ def reachable_set(gait="trot", n=25, system=None, t0=T0[0], tpi=T0[1], sigma=SIG
     """Sample the reachable set exactly on an ``n``-point grid per input.
 
     Each subgait's table needs ``n**2`` exact evaluations
-    (:func:`geogait.gaits.subgait_displacement`); the ``n**4`` cycles are their group
+    (:func:`geogait.gaits.subgaits.subgait_displacement`); the ``n**4`` cycles are their group
     products.
 
     >>> rs = reachable_set(n=5)
@@ -748,7 +748,7 @@ def reachable_set(gait="trot", n=25, system=None, t0=T0[0], tpi=T0[1], sigma=SIG
     """
     if not isinstance(n, (int, np.integer)) or n < 2:
         raise InputRangeError(f"n must be an integer >= 2; got {n!r}")
-    _, stances, refs = _gait_parts(gait, system, alpha_star)
+    _, stances, refs = gait_parts(gait, system, alpha_star)
     g = np.linspace(-1.0, 1.0, int(n))
     U1, U2 = np.meshgrid(g, g, indexing="ij")
     ta, tb = (subgait_displacement(st, a, U1, U2, t0, tpi, sigma) for st, a in zip(stances, refs))
@@ -1100,10 +1100,10 @@ class FollowResult:
 
     def trajectory(self, n_per_cycle: int = 48, schedule: Schedule | None = None,
                    cycles=None):
-        r"""The executed run as a sampled :class:`~geogait.gaits.Trajectory` of the robot.
+        r"""The executed run as a sampled :class:`~geogait.gaits.subgaits.Trajectory` of the robot.
 
         Cycle ``k`` runs the planned gait ``u_k`` (its shapes, contacts and nominal body
-        motion ``h_k(tau)`` from :meth:`geogait.gaits.TwoBeatGait.trajectory`), started at the
+        motion ``h_k(tau)`` from :meth:`geogait.gaits.subgaits.TwoBeatGait.trajectory`), started at the
         measured pose ``g_k``; the slip is spread evenly over the cycle in the body frame,
         :math:`g(\tau) = g_k\, h_k(\tau) \exp(s\, \log(h_k(2\pi)^{-1} z_k))` with
         ``s = tau / 2 pi`` and ``z_k`` the executed (slipped) displacement, so that every cycle
@@ -1133,7 +1133,7 @@ class FollowResult:
         InputRangeError
             For ``cycles`` that are not a non-empty range of step 1 inside the run.
         """
-        from .gaits import Trajectory, TwoBeatGait
+        from geogait.gaits.subgaits import Trajectory, TwoBeatGait
 
         sched = default_schedule(self.gait) if schedule is None else schedule
         m = sched.meta

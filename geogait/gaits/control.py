@@ -8,8 +8,8 @@ r"""Displacement fields over the input subspaces and the paper's control familie
   ``data/gaits.json`` (the speed-control gaits of Fig. 6b are labels 1-3);
   :func:`labelled_run` runs them in sequence (labels 4-15: the Fig. 6f run).
 
-All fields use the exact fast evaluator of :mod:`geogait.gaits`
-(:func:`~geogait.gaits.cycle_displacement`).
+All fields use the exact fast evaluator of :mod:`geogait.gaits.subgaits`
+(:func:`~geogait.gaits.subgaits.cycle_displacement`).
 
 >>> f = scaling_field(grid=5)
 >>> f.z.shape, float(np.abs(f.z[..., 2]).max()) < 1e-10
@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import se2
-from ._arrays import as_count, as_last, as_pair, finite
-from .errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
-from .gaits import GAIT_PAIRS, TwoBeatGait, _subgait_pair, composite, cycle_displacement
+from geogait.mechanics import se2
+from geogait._arrays import as_count, as_last, as_pair, finite
+from geogait.errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
+from geogait.gaits.subgaits import GAIT_PAIRS, TwoBeatGait, subgait_pair, composite, cycle_displacement
 
 __all__ = [
     "Field",
@@ -52,7 +52,7 @@ __all__ = [
 #: The repository's data folder, ``<repo>/data`` (``data/gaits.json`` lives there).
 #:
 #: :meta hide-value:
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+DATA_DIR = Path(__file__).resolve().parents[2] / "data"
 GAITS_SCHEMA, GAITS_VERSION = "geogait.gaits", 1
 #: :func:`fit_circle` calls points collinear when the smallest singular value of its
 #: least-squares matrix is below this fraction of the largest.
@@ -64,7 +64,7 @@ MAX_GRID = 1001
 MAX_DIRECTIONS = 100_000
 #: Most cycles one record of the labelled-gaits file may ask for (the paper's use 3 or 5).
 MAX_LABELLED_CYCLES = 100
-#: Options a field passes on to :func:`geogait.gaits.cycle_displacement`.
+#: Options a field passes on to :func:`geogait.gaits.subgaits.cycle_displacement`.
 _FIELD_OPTIONS = ("system", "t0", "tpi", "sigma", "alpha_star", "allow_out_of_range")
 
 
@@ -95,7 +95,13 @@ class Field:
     fixed: tuple
 
 
-def _grid(grid):
+def input_grid(grid):
+    """The values of one input axis: ``grid`` points on [-1, 1] (an int), or the checked values
+    given (1-D, finite).
+
+    >>> input_grid(3).tolist()
+    [-1.0, 0.0, 1.0]
+    """
     if isinstance(grid, (int, np.integer)) and not isinstance(grid, (bool, np.bool_)):
         return np.linspace(-1.0, 1.0, as_count(grid, "grid (points per axis)", lo=2, hi=MAX_GRID))
     g = finite(grid, "grid")
@@ -127,26 +133,26 @@ def scaling_field(gait: str = "trot", grid=41, u2=(0.0, 0.0), **kw) -> Field:
     u2 : pair of float
         Fixed slides.
     **kw
-        Passed to :func:`geogait.gaits.cycle_displacement` (``system``, ``t0``, ...).
+        Passed to :func:`geogait.gaits.subgaits.cycle_displacement` (``system``, ``t0``, ...).
 
     Notes
     -----
     Over this subspace subgait ``a`` depends only on ``u1_a`` and subgait ``b`` only on
     ``u1_b``, so with the fiducial parameters (no ``**kw``) and inputs in ``[-1, 1]`` the
-    field is computed separably (:func:`geogait.schedule.separable_field`: ``2 n`` subgait
+    field is computed separably (:func:`geogait.design.schedule.separable_field`: ``2 n`` subgait
     evaluations and one group product per point, the same numbers to about 1e-15);
     otherwise every grid point's two subgaits are evaluated.
     """
     _check_options(kw)
     u2 = as_pair(u2, "u2")
-    g = _grid(grid)
+    g = input_grid(grid)
     slides = finite(u2, "u2")
     if not kw and slides.shape == (2,) and max(np.abs(g).max(), np.abs(slides).max()) <= 1.0:
-        from .schedule import separable_field
+        from geogait.design.schedule import separable_field
 
         return separable_field(gait, "scaling", g, fixed=tuple(map(float, slides)))
     A, B = np.meshgrid(g, g, indexing="ij")
-    za, zb = _subgait_pair(gait, A, B, u2[0], u2[1], **kw)
+    za, zb = subgait_pair(gait, A, B, u2[0], u2[1], **kw)
     return Field("scaling", gait, A, B, se2.compose(za, zb), za + zb, tuple(map(float, u2)))
 
 
@@ -157,9 +163,9 @@ def sliding_field(gait: str = "trot", u1=(1.0, 1.0), grid=41, **kw) -> Field:
     """
     _check_options(kw)
     u1 = as_pair(u1, "u1")
-    g = _grid(grid)
+    g = input_grid(grid)
     A, B = np.meshgrid(g, g, indexing="ij")
-    za, zb = _subgait_pair(gait, u1[0], u1[1], A, B, **kw)
+    za, zb = subgait_pair(gait, u1[0], u1[1], A, B, **kw)
     return Field("sliding", gait, A, B, se2.compose(za, zb), za + zb, tuple(map(float, u1)))
 
 
@@ -444,7 +450,7 @@ def _short(v, width: int = 40) -> str:
 
 
 def gait_from_record(rec: dict, **kw) -> TwoBeatGait:
-    """The :class:`~geogait.gaits.TwoBeatGait` of one labelled-gait record (see :func:`load_gaits`).
+    """The :class:`~geogait.gaits.subgaits.TwoBeatGait` of one labelled-gait record (see :func:`load_gaits`).
 
     Raises :class:`~geogait.errors.DataFileError` for a malformed record.
     """
@@ -502,7 +508,7 @@ def labelled_run(labels=range(4, 16), n_per_cycle: int = 100, g0=None, path=None
     Returns
     -------
     trajectory : Trajectory
-        See :func:`geogait.gaits.composite`; ``segment`` is the position in ``records``.
+        See :func:`geogait.gaits.subgaits.composite`; ``segment`` is the position in ``records``.
     records : list of dict
 
     Examples

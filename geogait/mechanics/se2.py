@@ -26,8 +26,8 @@ import math
 
 import numpy as np
 
-from ._arrays import as_count, as_last, finite
-from .errors import InputRangeError, ShapeInputError
+from geogait._arrays import as_count, as_last, finite
+from geogait.errors import InputRangeError, ShapeInputError
 
 __all__ = [
     "wrap",

@@ -1,7 +1,7 @@
 """What the drawings place where, as plain arrays (numpy only: no matplotlib, no rerun).
 
 Shared by the matplotlib panels, the animations (:mod:`geogait.plotting.animate`) and
-the rerun recordings (:mod:`geogait.recording`), so that all three draw the same
+the rerun recordings (:mod:`geogait.output.recording`), so that all three draw the same
 geometry:
 
 * :func:`body_outline` -- a system's body polygon in its own frame;
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import se2
+from geogait.mechanics import se2
 
 __all__ = [
     "body_outline",

@@ -1,10 +1,10 @@
 r"""The named scenarios that the book shows and records (pure: no rerun, no matplotlib).
 
-A :class:`Scenario` bundles one sampled :class:`~geogait.gaits.Trajectory` with the
+A :class:`Scenario` bundles one sampled :class:`~geogait.gaits.subgaits.Trajectory` with the
 stance pairs to show in shape space, a title, a markdown description, its parameters
 (JSON-able) and the paper panel it reproduces (paper Figs. 2g, 4b, 6b, 6c, 6f).
 :data:`SCENARIOS` is the catalogue: name -> :class:`ScenarioSpec` (builder, title, paper
-panel and the description's text template).  :mod:`geogait.recording` turns a scenario
+panel and the description's text template).  :mod:`geogait.output.recording` turns a scenario
 into a rerun ``.rrd`` file and :mod:`geogait.plotting.animate` into a browser-only
 animation; both only draw what the library computed.
 
@@ -22,10 +22,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import control, se2
-from .errors import InputRangeError, UnknownNameError
-from .gaits import T0, Subgait, Trajectory, TwoBeatGait, composite, subgait_trajectory
-from .systems import four_bar
+from geogait.gaits import control
+from geogait.mechanics import se2
+from geogait.errors import InputRangeError, UnknownNameError
+from geogait.gaits.subgaits import T0, Subgait, Trajectory, TwoBeatGait, composite, subgait_trajectory
+from geogait.mechanics.systems import four_bar
 
 __all__ = [
     "Scenario",
@@ -76,8 +77,8 @@ class Scenario:
     figure : str
         The paper panel, e.g. ``"Fig. 4b"`` (``""`` for a custom gait).
     gaits : list of (gait, cycles)
-        The gaits run in sequence (a :class:`~geogait.gaits.TwoBeatGait`, or a
-        :class:`~geogait.gaits.Subgait` for the four-bar).
+        The gaits run in sequence (a :class:`~geogait.gaits.subgaits.TwoBeatGait`, or a
+        :class:`~geogait.gaits.subgaits.Subgait` for the four-bar).
     following : FollowResult, optional
         For a path-following run (:func:`path_following`): the planner's result, whose
         reference path, planned and executed cycle ends the recording also shows.
@@ -105,7 +106,7 @@ class Scenario:
         >>> (sc.displacement().round(6) + 0.0).tolist()
         [0.0, 8.671421, 0.0]
 
-        A path-following run (``following``, a :class:`~geogait.planning.FollowResult`)
+        A path-following run (``following``, a :class:`~geogait.design.planning.FollowResult`)
         slips every cycle, so there it is the executed net displacement, from the first to
         the last cycle-end pose.
         """
@@ -295,7 +296,7 @@ def direction_control(
 def steering_composite(smoke: bool = False, n_per_cycle: int | None = None) -> Scenario:
     """The Fig. 6f composite: labelled gaits 4-15, three cycles each (100 samples per cycle).
 
-    Built by :func:`geogait.control.labelled_run`.
+    Built by :func:`geogait.gaits.control.labelled_run`.
 
     >>> sc = steering_composite(smoke=True)
     >>> len(sc.gaits), sc.params["labels"][0], sc.params["labels"][-1]
@@ -346,11 +347,11 @@ def path_following(smoke: bool = False, path: str = "figure8", closed_loop: bool
                    model: str = "schedule", n_per_cycle: int | None = None) -> Scenario:
     """A receding-horizon path-following run against a slipping robot (issue 13).
 
-    :func:`geogait.planning.follow` plans one gait per cycle towards the next reference pose
+    :func:`geogait.design.planning.follow` plans one gait per cycle towards the next reference pose
     of the named path (``figure8`` by default), in closed loop (the planner sees the measured
     pose) or open loop, against a robot whose every cycle slips (seeded
-    :class:`~geogait.planning.SlipModel`; ``slip=False`` for none).  The trajectory is
-    :meth:`~geogait.planning.FollowResult.trajectory` (the planned gaits, slipped); the
+    :class:`~geogait.design.planning.SlipModel`; ``slip=False`` for none).  The trajectory is
+    :meth:`~geogait.design.planning.FollowResult.trajectory` (the planned gaits, slipped); the
     result rides along as ``following``.  ``smoke`` only lowers the samples per cycle: the
     plan is the same.
 
@@ -359,7 +360,7 @@ def path_following(smoke: bool = False, path: str = "figure8", closed_loop: bool
     ...                                          sc.following.poses[-1], atol=1e-12))
     ('lane_change_closed_loop_x16', 16, True)
     """
-    from . import planning
+    from geogait.design import planning
 
     n = _n(smoke, n_per_cycle, full=FOLLOW_PER_CYCLE)
     slip_model = planning.SlipModel(seed=int(seed)) if slip else planning.SlipModel(
@@ -581,7 +582,7 @@ CUSTOM = ScenarioSpec(
 )
 
 #: Scenario name -> ``(title, figure)``, derived from :data:`SCENARIOS`.  Transitional:
-#: ``geogait.cli_record`` still reads it; drop it once that reads ``SCENARIOS``.
+#: ``geogait.cli.record`` still reads it; drop it once that reads ``SCENARIOS``.
 
 
 def get(name: str, smoke: bool = False) -> Scenario:

@@ -8,12 +8,12 @@ each published reading can be set beside three numbers:
 
 * **emulated** -- the authors' bookkeeping, with the stance integrated exactly (the
   library's level curves, DOP853 at ``rtol = atol = 1e-12``, and the closed-form
-  holonomy of :meth:`~geogait.stance.StancePair.stance_displacement`);
+  holonomy of :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`);
 * **emulated at default tolerances** -- the same bookkeeping with every ODE solved by
   RK45 at MATLAB ode45's defaults (``RelTol = 1e-3``, ``AbsTol = 1e-6``,
   ``MaxStep = 0.1 |t_f - t_0|``);
 * **exact** -- the library's own result for the same stance paths (group products,
-  :class:`~geogait.gaits.TwoBeatGait`).
+  :class:`~geogait.gaits.subgaits.TwoBeatGait`).
 
 The recipe (conventions C8).  Let :math:`V = d\,\Delta\alpha_F` with ``d = -1`` for
 the forward trot's subgaits, ``t = (t0, tpi) = (0.8, 0.8)``, and let the body start at the
@@ -60,11 +60,11 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from . import se2
-from ._arrays import as_last, finite
-from .control import DATA_DIR, labelled_gaits
-from .errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
-from .gaits import (
+from geogait.mechanics import se2
+from geogait._arrays import as_last, finite
+from geogait.gaits.control import DATA_DIR, labelled_gaits
+from geogait.errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
+from geogait.gaits.subgaits import (
     T0,
     TwoBeatGait,
     default_reference,
@@ -72,8 +72,8 @@ from .gaits import (
     subgait_displacement,
     turning_radius,
 )
-from .gaits import GAIT_PAIRS
-from .systems import rigid_quadruped
+from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.mechanics.systems import rigid_quadruped
 
 __all__ = [
     "ODE45_RTOL",
@@ -232,7 +232,7 @@ def full_stance(stance, recipe="scaling", d=-1, alpha_star=None, t0=_T0, tpi=_TP
     d : {-1, +1}
         Flow direction, :math:`V = d\,\Delta\alpha_F`.
     alpha_star : array, shape (2,), optional
-        Reference shape; the stance's :meth:`~geogait.stance.StancePair.reference_point` by
+        Reference shape; the stance's :meth:`~geogait.mechanics.stance.StancePair.reference_point` by
         default.
     t0, tpi : float
         Path lengths.
@@ -1004,7 +1004,7 @@ def audit_entries(path=None) -> list:
                                           "emulated_default_tol_minus_published",
                                           "exact_minus_published")})
             row.update(last_digit=last_digit(pub),
-                       verdict="not audited: no evaluator for this id in geogait.audit")
+                       verdict="not audited: no evaluator for this id in geogait.audit.emulation")
             out.append(row)
             continue
         em_fn, ex_fn = fns

@@ -1,6 +1,6 @@
 r"""A sweep of the mobility metrics over body geometry, run on Dask (issue 12).
 
-The grid (:class:`Grid`) spans three body parameters of :class:`geogait.mobility.Body` and
+The grid (:class:`Grid`) spans three body parameters of :class:`geogait.mobility.metrics.Body` and
 one or more gaits:
 
 * ``aspect`` -- hip spacing across the body over hip spacing along it;
@@ -50,10 +50,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ._io import atomic_write
-from .errors import DataFileError, GeogaitError, InputRangeError, UnknownNameError
-from .mobility import RADII, Body, check_settings, metrics
-from .gaits import GAIT_PAIRS
+from geogait._io import atomic_write
+from geogait.errors import DataFileError, GeogaitError, InputRangeError, UnknownNameError
+from geogait.mobility.metrics import RADII, Body, check_settings, metrics
+from geogait.gaits.subgaits import GAIT_PAIRS
 
 __all__ = [
     "Grid", "Cell", "SweepReport", "SchedulerError", "default_grid", "smoke_grid",
@@ -61,7 +61,7 @@ __all__ = [
 ]
 
 SCHEMA, VERSION = "geogait.sweep", 1
-CELL_SCHEMA = "geogait.sweep-cell"
+CELL_SCHEMA = "geogait.mobility.sweep-cell"
 #: Settings passed to :func:`geogait.mobility.metrics` for every cell.
 DEFAULT_SETTINGS = {
     "t0": 0.8, "tpi": 0.8, "sigma": 0.4, "grid": 41, "radii": list(RADII), "n_delta": 360,
@@ -115,7 +115,7 @@ class Grid:
     Parameters
     ----------
     aspect, hind_ratio, hip_angle : sequences of float
-        Strictly increasing values inside :class:`~geogait.mobility.Body`'s ranges.
+        Strictly increasing values inside :class:`~geogait.mobility.metrics.Body`'s ranges.
     gaits : sequence of {"trot", "bound", "pace"}
     """
 
@@ -193,7 +193,7 @@ def run_cell(gait: str, aspect: float, hind_ratio: float, hip_angle: float, sett
     ----------
     gait : str
     aspect, hind_ratio, hip_angle : float
-        The :class:`~geogait.mobility.Body` parameters (the other body parameters at their
+        The :class:`~geogait.mobility.metrics.Body` parameters (the other body parameters at their
         defaults).
     settings : dict, optional
         Keyword arguments of :func:`~geogait.mobility.metrics` (:data:`DEFAULT_SETTINGS`).
@@ -226,7 +226,7 @@ def _versions() -> dict:
     import distributed
     import scipy
 
-    from . import __version__
+    from geogait._version import __version__
 
     return {"geogait": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
             "dask": dask.__version__, "distributed": distributed.__version__,

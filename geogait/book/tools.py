@@ -4,7 +4,7 @@
 glues and closes its figures and renders its animations; :func:`run_it_yourself` writes
 a chapter's "Run it yourself" section; :func:`audit_table`, :func:`gait_comparison_table` and
 :func:`slide_readings` lay out the reproduction audit (chapter 08) from
-:mod:`geogait.audit`; :func:`schedule_error_table`, :func:`extent_table` and
+:mod:`geogait.audit.emulation`; :func:`schedule_error_table`, :func:`extent_table` and
 :func:`following_table` lay out the planning chapter's (10) tables.  Importing this module imports neither matplotlib nor myst-nb (the
 publisher imports them when it is called).
 
@@ -35,8 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._io import atomic_write
-from .errors import ShapeInputError
+from geogait._io import atomic_write
+from geogait.errors import ShapeInputError
 
 __all__ = ["write_numbers", "FigurePublisher", "SavedFiles", "compact_png",
            "run_it_yourself",
@@ -83,7 +83,7 @@ def write_numbers(out_dir, chapter: str, numbers: dict, *, smoke: bool) -> Path:
     ShapeInputError
         If ``smoke`` is not a bool.
     """
-    from . import __version__
+    from geogait._version import __version__
 
     if not isinstance(smoke, (bool, np.bool_)):
         raise ShapeInputError(f"smoke must be True or False (the chapter's smoke parameter); "
@@ -206,7 +206,7 @@ class FigurePublisher:
         """
         import matplotlib.pyplot as plt
 
-        from .plotting import save_figure
+        from geogait.plotting import save_figure
 
         full = self.prefix + name
         eng = fig.get_layout_engine()
@@ -241,7 +241,7 @@ class FigurePublisher:
         -------
         geogait.plotting.animate.Animation
         """
-        from .plotting.animate import render_video
+        from geogait.plotting.animate import render_video
 
         full = self.prefix + name
         anim = render_video(trajectory, self.out_dir / "animations" / f"{full}.mp4", stances,
@@ -356,7 +356,7 @@ def _listed(v):
 
 
 def _decimals(x) -> int:
-    from .audit import last_digit
+    from geogait.audit.emulation import last_digit
 
     return max(0, int(round(-np.log10(last_digit(float(x))))))
 
@@ -451,9 +451,9 @@ def audit_table(rows, published) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.audit_entries`.
+        :func:`geogait.audit.emulation.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.load_published` (for ``u2`` and the labels).
+        :func:`geogait.audit.emulation.load_published` (for ``u2`` and the labels).
 
     Returns
     -------
@@ -462,7 +462,7 @@ def audit_table(rows, published) -> str:
 
     Examples
     --------
-    >>> from geogait import audit
+    >>> from geogait.audit import emulation as audit
     >>> row = {"id": "composite_end_xy", "source": "steerable live script, figure 6",
     ...        "published": [19.74, 15.25], "emulated": [19.7416, 15.2467],
     ...        "emulated_default_tol": [19.7416, 15.2467], "exact": [19.15, 16.8802],
@@ -500,14 +500,14 @@ def unexplained(rows, published) -> list:
     """The published numbers the emulation does not reproduce to their last digit.
 
     A number is reproduced when the emulated value lies within half a unit of the reading's
-    last digit (:func:`geogait.audit.last_digit`), as in :func:`geogait.audit.verdict`.
+    last digit (:func:`geogait.audit.emulation.last_digit`), as in :func:`geogait.audit.emulation.verdict`.
 
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.audit_entries`.
+        :func:`geogait.audit.emulation.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.load_published`.
+        :func:`geogait.audit.emulation.load_published`.
 
     Returns
     -------
@@ -524,7 +524,7 @@ def unexplained(rows, published) -> list:
     >>> [(u["quantity"], round(u["gap"], 4)) for u in unexplained(rows, [])]
     [('speed-control run, body $y$ after each gait (gait 1)', 0.0053)]
     """
-    from .audit import last_digit
+    from geogait.audit.emulation import last_digit
 
     entries = {e["id"]: e for e in published}
     out = []
@@ -576,7 +576,7 @@ def gait_comparison_table(rows) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.labelled_gait_comparison`.
+        :func:`geogait.audit.emulation.labelled_gait_comparison`.
 
     Returns
     -------
@@ -627,7 +627,7 @@ def slide_readings(published) -> dict:
     Parameters
     ----------
     published : list of dict
-        :func:`geogait.audit.load_published`.
+        :func:`geogait.audit.emulation.load_published`.
 
     Returns
     -------
@@ -637,7 +637,7 @@ def slide_readings(published) -> dict:
 
     Examples
     --------
-    >>> from geogait import audit
+    >>> from geogait.audit import emulation as audit
     >>> u, v = slide_readings(audit.load_published())[1]
     >>> u.tolist(), v.tolist()
     ([-1.0, -0.5, 0.5, 1.0], [-0.7289, -0.8068, -0.8068, -0.7289])
@@ -676,7 +676,7 @@ def markdown_table(header, rows) -> str:
 def critical_points_table(points) -> str:
     r"""Markdown table of a stance pair's critical points of ``F`` (singular shapes).
 
-    One row per :class:`~geogait.stance.CriticalPoint`: its shape wrapped to
+    One row per :class:`~geogait.mechanics.stance.CriticalPoint`: its shape wrapped to
     ``(-pi, pi]`` (rad), ``F``, its kind and whether it lies in the swing window.
 
     >>> import geogait as gg
@@ -686,7 +686,7 @@ def critical_points_table(points) -> str:
     >>> len(table.splitlines())
     6
     """
-    from .se2 import wrap
+    from geogait.mechanics.se2 import wrap
 
     rows = []
     for c in points:
@@ -805,7 +805,7 @@ def schedule_error_table(rows, default=(17, 3, "float32")) -> str:
     """Markdown table of gain-schedule variants: resolution, size and error per degree and dtype.
 
     ``rows`` are dicts with ``resolution``, ``degree``, ``dtype``, ``max``, ``rms`` and
-    ``bytes`` (:meth:`geogait.schedule.Schedule.error`); one table row per resolution, the
+    ``bytes`` (:meth:`geogait.design.schedule.Schedule.error`); one table row per resolution, the
     default in bold.
 
     >>> r = [{"resolution": 9, "degree": 3, "dtype": "float32", "max": 8e-4, "rms": 1e-4,
@@ -830,7 +830,7 @@ def schedule_error_table(rows, default=(17, 3, "float32")) -> str:
 
 
 def extent_table(extent) -> str:
-    """Markdown table of the reachable set's extremes per cycle (:func:`geogait.planning.reachable_extent`).
+    """Markdown table of the reachable set's extremes per cycle (:func:`geogait.design.planning.reachable_extent`).
 
     One row per direction: the extreme over all inputs and the pure one (the other two
     components zero), each with its inputs.

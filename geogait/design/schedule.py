@@ -1,7 +1,7 @@
 r"""Gain schedules: the per-cycle displacement of a two-beat gait over its four inputs.
 
 A two-beat gait (trot, bound, pace) has four inputs, ordered as in
-:func:`geogait.gaits.cycle_displacement`,
+:func:`geogait.gaits.subgaits.cycle_displacement`,
 
 .. math:: u = (u_{1,a}, u_{1,b}, u_{2,a}, u_{2,b}) \in [-1, 1]^4,
 
@@ -13,7 +13,7 @@ This module exploits that separation twice:
 * :class:`GaitModel` -- the exact per-cycle displacement ``z(u)`` *and its Jacobian*
   ``dz/du`` (3 x 4), for one input or many, fast enough to be called inside a solver.
   It evaluates the same level curves as the fast evaluator
-  :func:`geogait.gaits.subgait_displacement` and the same closed-form holonomy, and equals
+  :func:`geogait.gaits.subgaits.subgait_displacement` and the same closed-form holonomy, and equals
   it to about 1e-14.
 * :class:`Schedule` -- the gain schedule: two 2-D tables, ``z_a`` over ``(u1_a, u2_a)`` and
   ``z_b`` over ``(u1_b, u2_b)``, sampled with the exact evaluator on a regular grid and
@@ -27,7 +27,7 @@ Holonomy in one line: with both feet pinned the body pose is a function of the s
 stance from ``alpha_0`` to ``alpha_pi`` displaces the body by :math:`z = K(\alpha_0)
 K(\alpha_\pi)^{-1}`, where :math:`K(\alpha) = (\bar p(\alpha), \arg(p_i - p_j))` is the
 frame of the pinned feet (midpoint and direction) in the body frame
-(:meth:`geogait.stance.StancePair.stance_displacement`).  Differentiating ``K`` along the
+(:meth:`geogait.mechanics.stance.StancePair.stance_displacement`).  Differentiating ``K`` along the
 level curve gives the Jacobian in closed form.
 
 >>> sched = Schedule.build("trot", resolution=9)
@@ -54,11 +54,11 @@ try:  # scipy's own C evaluator behind BSpline.__call__ (scipy 1.15+), without i
 except ImportError:  # pragma: no cover - another scipy: the public call does the same
     _evaluate_spline = None
 
-from . import se2
-from ._arrays import as_last
-from ._io import atomic_write
-from .errors import DataFileError, InputRangeError, UnknownNameError
-from .gaits import (
+from geogait.mechanics import se2
+from geogait._arrays import as_last
+from geogait._io import atomic_write
+from geogait.errors import DataFileError, InputRangeError, UnknownNameError
+from geogait.gaits.subgaits import (
     GAIT_PAIRS,
     SIGMA,
     T0,
@@ -66,7 +66,7 @@ from .gaits import (
     default_reference,
     subgait_displacement,
 )
-from .systems import Leg, System, rigid_quadruped
+from geogait.mechanics.systems import Leg, System, rigid_quadruped
 
 __all__ = [
     "GaitModel",
@@ -97,7 +97,7 @@ _FIT_STEP = 0.002  # arc-length spacing of the level-curve spline in GaitModel
 _FIT_TOL = 1e-13  # largest allowed deviation of that spline from the library's level curve
 
 
-def _gait_parts(gait, system, alpha_star):
+def gait_parts(gait, system, alpha_star):
     """System, the two stance pairs and their reference shapes of ``gait``."""
     if gait not in GAIT_PAIRS:
         raise UnknownNameError(f"unknown gait {gait!r}; choose one of {sorted(GAIT_PAIRS)}")
@@ -171,7 +171,7 @@ def compose_jacobian(za, ja, zb, jb):
 class _PairKernel:
     """One stance pair's level curve through ``alpha*`` and its pinned-feet frame, fast.
 
-    The library's :class:`~geogait.flows.LevelCurve` (DOP853 at 1e-12, projected onto the
+    The library's :class:`~geogait.mechanics.flows.LevelCurve` (DOP853 at 1e-12, projected onto the
     level set) is sampled once at arc-length spacing ``_FIT_STEP`` over the arc lengths that
     inputs in ``[-1, 1]`` reach and interpolated by a quintic spline.  ``fit_error`` is the
     largest deviation from the library's curve at the midpoints between the samples (about
@@ -262,7 +262,7 @@ class GaitModel:
     t0, tpi, sigma : float
         Path lengths and slide unit (paper eqs. 13-14).
     alpha_star : pair of arrays shaped (2,), optional
-        Reference shapes; the library's defaults (:data:`geogait.gaits.REFERENCE_NEAR`).
+        Reference shapes; the library's defaults (:data:`geogait.gaits.subgaits.REFERENCE_NEAR`).
 
     Raises
     ------
@@ -283,7 +283,7 @@ class GaitModel:
     :math:`\partial_{s_\pi} z = (\psi'(s_\pi) J R(\theta) m(s_\pi) - R(\theta) m'(s_\pi),
     -\psi'(s_\pi))`, with :math:`J = [[0, -1], [1, 0]]`; the cycle composes the two
     (:func:`compose_jacobian`).  :meth:`displacement` of many inputs is the library's fast
-    evaluator :func:`geogait.gaits.cycle_displacement`; :meth:`jacobian1` evaluates the same
+    evaluator :func:`geogait.gaits.subgaits.cycle_displacement`; :meth:`jacobian1` evaluates the same
     level curves and holonomy for one input in plain floats, to about 1e-15 of it.
 
     Examples
@@ -297,7 +297,7 @@ class GaitModel:
     def __init__(self, gait="trot", system=None, t0=T0[0], tpi=T0[1], sigma=SIGMA,
                  alpha_star=None):
         self.gait = gait
-        self.system, self.stances, self.alpha_star = _gait_parts(gait, system, alpha_star)
+        self.system, self.stances, self.alpha_star = gait_parts(gait, system, alpha_star)
         self.t0, self.tpi, self.sigma = float(t0), float(tpi), float(sigma)
         s_max = max(abs(self.t0), abs(self.tpi)) + abs(self.sigma)
         curves = [st.level_set(a) for st, a in zip(self.stances, self.alpha_star)]
@@ -495,7 +495,7 @@ class Schedule:
         degree : {1, 3, 5}
             Spline degree of the interpolant.
         system, t0, tpi, sigma, alpha_star
-            As for :func:`geogait.gaits.cycle_displacement`.
+            As for :func:`geogait.gaits.subgaits.cycle_displacement`.
 
         Raises
         ------
@@ -509,12 +509,12 @@ class Schedule:
                 f"resolution must be an integer >= degree + 1 = {degree + 1}; got {resolution!r}")
         if str(dtype) not in ("float32", "float64"):
             raise InputRangeError(f"dtype must be 'float32' or 'float64'; got {dtype!r}")
-        system, stances, refs = _gait_parts(gait, system, alpha_star)
+        system, stances, refs = gait_parts(gait, system, alpha_star)
         grid = np.linspace(-1.0, 1.0, int(resolution))
         U1, U2 = np.meshgrid(grid, grid, indexing="ij")
         tables = np.stack([subgait_displacement(st, a, U1, U2, t0, tpi, sigma)
                            for st, a in zip(stances, refs)]).astype(str(dtype))
-        from . import __version__
+        from geogait._version import __version__
 
         meta = {
             "schema": SCHEDULE_SCHEMA, "format": SCHEDULE_FORMAT, "geogait_version": __version__,
@@ -615,7 +615,7 @@ class Schedule:
         return u.reshape(-1, 4), z.reshape(-1, 3)
 
     def system(self):
-        """The :class:`~geogait.systems.System` the tables were computed for (from :attr:`meta`)."""
+        """The :class:`~geogait.mechanics.systems.System` the tables were computed for (from :attr:`meta`)."""
         legs = tuple(Leg(tuple(v[:3]), v[3], tuple(v[4:])) for v in self.meta["system"]["legs"])
         quad = rigid_quadruped()
         return quad if legs == quad.legs else System(legs, self.meta["system"]["name"])
@@ -628,7 +628,7 @@ class Schedule:
             system = self.system()
             fiducial = (system is rigid_quadruped() and (m["t0"], m["tpi"], m["sigma"]) ==
                         (*T0, SIGMA) and all(np.array_equal(a, b) for a, b in
-                                             zip(refs, _gait_parts(m["gait"], None, None)[2])))
+                                             zip(refs, gait_parts(m["gait"], None, None)[2])))
             self._model = (_cached_model(m["gait"]) if fiducial else
                            GaitModel(m["gait"], system, m["t0"], m["tpi"], m["sigma"], refs))
         return self._model
@@ -681,10 +681,10 @@ class Schedule:
             its checksum, or holds tables that disagree with its metadata.  The message says
             which, and how to make a new one.
         """
-        from . import __version__
+        from geogait._version import __version__
 
         path = Path(path)
-        redo = (f"rebuild it with geogait.schedule.Schedule.build(...).save({str(path)!r}) "
+        redo = (f"rebuild it with geogait.design.schedule.Schedule.build(...).save({str(path)!r}) "
                 "(or `python -m geogait schedule`)")
         if not path.is_file():
             raise DataFileError(f"schedule file {path} does not exist; {redo}")
@@ -749,7 +749,7 @@ def separable_field(gait="trot", subspace="scaling", grid=201, fixed=None, model
     subgait ``b`` only on ``u1_b``; over the sliding subspace (fixed scalings) on ``u2_a``
     and ``u2_b``.  So an ``n x n`` field needs ``2 n`` exact subgait evaluations
     (:meth:`GaitModel.subgaits`) and one group product per grid point.  Same result as
-    :func:`geogait.control.scaling_field` / :func:`~geogait.control.sliding_field` (to about
+    :func:`geogait.gaits.control.scaling_field` / :func:`~geogait.gaits.control.sliding_field` (to about
     1e-15).
 
     Parameters
@@ -766,20 +766,20 @@ def separable_field(gait="trot", subspace="scaling", grid=201, fixed=None, model
 
     Returns
     -------
-    geogait.control.Field
+    geogait.gaits.control.Field
 
     Examples
     --------
     >>> f = separable_field("trot", grid=5)
-    >>> g = __import__("geogait").control.scaling_field("trot", grid=5)
+    >>> g = __import__("geogait.gaits.control").gaits.control.scaling_field("trot", grid=5)
     >>> bool(np.allclose(f.z, g.z, atol=1e-13))
     True
     """
-    from .control import Field, _grid
+    from geogait.gaits.control import Field, input_grid
 
     if subspace not in ("scaling", "sliding"):
         raise InputRangeError(f"subspace must be 'scaling' or 'sliding'; got {subspace!r}")
-    g = _grid(grid)
+    g = input_grid(grid)
     if np.any(np.abs(g) > 1.0) or not np.all(np.isfinite(g)):
         raise InputRangeError("grid values must be finite and inside [-1, 1]")
     fixed = ((0.0, 0.0) if subspace == "scaling" else (1.0, 1.0)) if fixed is None else fixed

@@ -10,7 +10,7 @@ Three tools:
   evaluated at any arc lengths at once (vectorised), with its period.
 * :func:`integrate_stance` -- the body motion of a stance by integrating
   ``xi = -A alpha_dot`` on SE(2) together with the shape.  It is the independent
-  cross-check of the closed form :meth:`geogait.stance.StancePair.stance_displacement`.
+  cross-check of the closed form :meth:`geogait.mechanics.stance.StancePair.stance_displacement`.
 * :func:`level_contours` -- contour lines of ``F`` in the swing window, each traced as a
   :class:`LevelCurve` (what the book, the recordings and the animations draw).
 
@@ -29,9 +29,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from . import se2
-from ._arrays import as_count, as_last, as_scalar, finite
-from .errors import (
+from geogait.mechanics import se2
+from geogait._arrays import as_count, as_last, as_scalar, finite
+from geogait.errors import (
     GeogaitError,
     InputRangeError,
     LevelSetError,
@@ -39,7 +39,7 @@ from .errors import (
     SingularShapeError,
     SwingLimitError,
 )
-from .tolerances import NEAR_SINGULAR, ODE_ATOL, ODE_RTOL, ON_LEVEL_TOL, WINDOW_SLACK
+from geogait.tolerances import NEAR_SINGULAR, ODE_ATOL, ODE_RTOL, ON_LEVEL_TOL, WINDOW_SLACK
 
 __all__ = [
     "flow",
@@ -69,7 +69,7 @@ _THETA_ZERO = 1e-14
 MAX_POINTS, MAX_LEVELS, MAX_GRID = 100_000, 100, 1001
 #: Longest flow :func:`flow` and :func:`integrate_stance` integrate (arc length): the same
 #: bound as a level curve's (every level curve here closes within 30); for longer times on
-#: a closed curve use :meth:`geogait.stance.StancePair.level_set`, which is periodic.
+#: a closed curve use :meth:`geogait.mechanics.stance.StancePair.level_set`, which is periodic.
 MAX_FLOW = _MAX_ARC
 
 
@@ -83,7 +83,7 @@ def _check_flow_time(t) -> None:
 
 
 def _check_stance(stance) -> None:
-    from .stance import StancePair
+    from geogait.mechanics.stance import StancePair
 
     if not isinstance(stance, StancePair):
         raise ShapeInputError(
@@ -445,7 +445,7 @@ def integrate_stance(stance, alpha0, t, g0=None, n_eval: int | None = None, chec
     Solves :math:`\dot\alpha = \sigma\,\Delta\alpha_F`, :math:`\xi = -A\dot\alpha`,
     :math:`\dot g = g\,\hat\xi` (:math:`\sigma = \operatorname{sign} t`; paper eqs. 7-8) with
     DOP853 at ``rtol = atol = 1e-12``.  Independent of the closed form of
-    :meth:`~geogait.stance.StancePair.stance_displacement`; the two agree to 1e-9.
+    :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`; the two agree to 1e-9.
 
     Parameters
     ----------
@@ -689,7 +689,7 @@ def level_contours(stance, n_levels: int = 10, n_points: int = 400,
     are dropped, since their level sets are separatrices).  Every connected piece of
     each level set that crosses the grid is traced with :class:`LevelCurve` (so the
     polylines lie on the level set to about 1e-11) and clipped to the window.
-    :meth:`geogait.stance.StancePair.level_contours` caches the result on the pair.
+    :meth:`geogait.mechanics.stance.StancePair.level_contours` caches the result on the pair.
 
     Parameters
     ----------

@@ -1,0 +1,2 @@
+"""The reproduction audit: the authors' bookkeeping emulated beside the exact values, and
+the published readings (:mod:`.emulation`)."""
