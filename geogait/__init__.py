@@ -6,14 +6,14 @@ modulable gait design for quadrupeds" (IEEE RA-L 2024, arXiv 2308.14357).
 The subpackages, from the bottom layer up (a module imports only from its own layer
 and those below; ``tests/test_layers.py`` holds the rule):
 
-* :mod:`geogait.mechanics` -- SE(2), leg modules and systems, stance pairs, flows and
+* ``geogait.mechanics`` -- SE(2), leg modules and systems, stance pairs, flows and
   level curves of F;
-* :mod:`geogait.gaits` -- subgaits and two-beat gaits, displacement fields, labelled gaits;
-* :mod:`geogait.design`, :mod:`geogait.mobility`, :mod:`geogait.audit` -- gain
+* ``geogait.gaits`` -- subgaits and two-beat gaits, displacement fields, labelled gaits;
+* ``geogait.design``, ``geogait.mobility``, ``geogait.audit`` -- gain
   schedules, inverse design and path following; what a body can do; the published numbers;
-* :mod:`geogait.output` -- scene geometry, scenarios and rerun recordings;
-* :mod:`geogait.plotting` -- the book's figures; :mod:`geogait.book` -- the notebooks'
-  helpers; :mod:`geogait.cli` -- ``python -m geogait``.
+* ``geogait.output`` -- scene geometry, scenarios and rerun recordings;
+* ``geogait.plotting`` -- the book's figures; ``geogait.book`` -- the notebooks'
+  helpers; ``geogait.cli`` -- ``python -m geogait``.
 
 >>> import geogait as gg
 >>> quad = gg.rigid_quadruped()
