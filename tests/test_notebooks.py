@@ -290,18 +290,73 @@ def test_01_example_stance_runs_clockwise_against_the_flow_as_the_chapter_says(n
     assert n["example_stance_sense"] == "clockwise"
 
 
-def test_02_paper_orientation_gives_the_group_inverse(notebook_numbers):
-    """The paper's "+" example (the same arc run along DeltaAlpha_F) moves the body by z^-1."""
+def test_02_anticlockwise_stance_gives_the_group_inverse(notebook_numbers):
+    """The same arc run anticlockwise, along DeltaAlpha_F like the paper's "+" example
+    (u1 = -1), moves the body by z^-1."""
     import numpy as np
 
     from geogait import se2
 
     n = _ch(notebook_numbers, "02_f_contours")
-    z, zp = np.array(n["z_closed_form"]), np.array(n["z_paper_orientation"])
+    z, zp = np.array(n["z_closed_form"]), np.array(n["z_anticlockwise"])
     assert np.allclose(zp, se2.inverse(z), atol=1e-12)
     assert np.allclose(se2.compose(z, zp), 0.0, atol=1e-12)  # one after the other: no motion
-    assert z[1] < -0.1 < 0.1 < zp[1]  # ours runs along -y, the paper's along +y
-    assert n["paper_orientation_vs_inverse"] < 1e-12
+    assert z[1] < -0.1 < 0.1 < zp[1]  # ours runs along -y, the anticlockwise one along +y
+    assert n["anticlockwise_vs_inverse"] < 1e-12
+
+
+def test_01_summed_body_velocities_are_not_the_displacement(notebook_numbers):
+    """-int A dalpha adds body-frame velocities; only its rotation is the displacement's.
+
+    Independent checks: the ODE reconstruction of chapter 1 equals chapter 2's closed form;
+    turning each velocity by the heading accrued so far turns the sum into the
+    reconstruction; around a closed level set the reconstruction closes, the sum does not.
+    """
+    import numpy as np
+
+    n = _ch(notebook_numbers, "01_four_bar_connection")
+    n2 = _ch(notebook_numbers, "02_f_contours")
+    total, rec = np.array(n["velocity_sum_stance"]), np.array(n["reconstruction_stance_ode"])
+    assert np.allclose(rec, n2["z_closed_form"], atol=1e-9)  # two methods, two chapters
+    assert abs(total[2] - rec[2]) < 1e-9  # rotations commute: theta is exact
+    assert np.max(np.abs(total[:2] - rec[:2])) > 0.05  # translations are not
+    assert n["velocity_sum_vs_reconstruction_xy"] == pytest.approx(
+        np.max(np.abs(total[:2] - rec[:2])), abs=1e-12)
+    assert np.allclose(n["velocity_sum_stance_turned"], rec, atol=1e-8)
+    loop = np.array(n["velocity_sum_loop"])
+    assert abs(loop[2]) < 1e-9 and np.hypot(loop[0], loop[1]) > 0.1  # not zero round a loop
+    assert np.max(np.abs(n["reconstruction_loop_ode"])) < 1e-9  # holonomy: the body returns
+    assert n["level_set_period"] == pytest.approx(n2["level_set_period"], abs=1e-9)
+
+
+def test_02_singular_shapes_admit_every_shape_velocity_to_first_order(notebook_numbers):
+    """At a critical point of F omega loses rank: nothing slips to first order (rank-nullity:
+    a rank-3 4x5 matrix has a 2-D null space, against 1-D at the generic shape of ch. 1)."""
+    n = _ch(notebook_numbers, "02_f_contours")
+    n1 = _ch(notebook_numbers, "01_four_bar_connection")
+    ranks = n["pfaffian_rank_at_critical_points"]
+    assert len(ranks) == n["n_critical"] and set(ranks) == {3}
+    assert n1["omega_rank"] == 4  # generic shape: one admissible direction
+    assert n["pfaffian_null_dim_at_maximum"] == 5 - 3
+    assert n["admissible_shape_dims_at_maximum"] == 2  # every shape direction
+    assert n["pfaffian_residual_unit_shape_velocities_at_maximum"] < 1e-12
+
+
+def test_02_grid_maximum_is_the_singular_maximum(notebook_numbers):
+    """An odd symmetric grid contains the origin, so its largest F is F(0) = (1 + 2 + 1)^2."""
+    n = _ch(notebook_numbers, "02_f_contours")
+    assert n["grid"] % 2 == 1 and n["grid_has_origin"] is True
+    assert n["F_grid_max"] == pytest.approx((1 + 2 + 1) ** 2, abs=1e-12)
+
+
+def test_03_negating_u1_keeps_the_rotation_of_an_off_centre_window(notebook_numbers):
+    """With t0 != tpi, u1 = -1 covers the window mirrored about alpha*, not the same arc
+    reversed; the theta-panel is odd under that mirror, so the rotation keeps its sign."""
+    n = _ch(notebook_numbers, "03_panels")
+    assert n["offcentre_t0"] != n["offcentre_tpi"]
+    th, th_neg = n["offcentre_theta"], n["offcentre_theta_u1_minus1"]
+    assert abs(th) > 1e-3
+    assert th_neg == pytest.approx(th, abs=1e-9)  # not -th, which reversing the arc gives
 
 
 # --- end chapters 01-03 ---
