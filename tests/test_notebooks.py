@@ -558,6 +558,63 @@ def test_05_u1_flip_gives_the_group_inverse(notebook_numbers):
     assert n["u1_flip_inverse_residual"] < 1e-12
 
 
+def test_04_four_units_are_two_between_hips_plus_a_leg_each_side(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    assert n["hip_span"] == pytest.approx(2.0, abs=1e-12)  # unit hip offsets: -1 to 1
+    leg = 1.0
+    assert n["foot_span_legs_out"] == pytest.approx(n["hip_span"] + 2 * leg, abs=1e-12)
+    assert n["foot_span_legs_fore_aft"] == pytest.approx(n["hip_span"] + 2 * leg, abs=1e-12)
+
+
+def test_05_theta_slope_in_u2_is_first_order(notebook_numbers):
+    """The rotation is the theta-panel integral: linear in u2 near 0, with the slope that
+    differentiating the window predicts (no second-order bracket term)."""
+    n = _nums(notebook_numbers, "05_control_knobs")
+    pred = n["theta_slope_predicted"]
+    assert abs(pred) > 0.05
+    assert n["theta_slope_small_step"] == pytest.approx(pred, rel=1e-3)
+    th = {v["u2"]: v["z13"][2] for v in n["sliding"]}
+    for u in (0.5, 1.0):  # still close to linear over the input range
+        assert th[u] / u == pytest.approx(pred, rel=0.05)
+
+
+def test_05_sum_misses_the_product_only_in_translation(notebook_numbers):
+    """z13 z24 - (z13 + z24) = ((R(theta13) - I) z24_xy, 0): the bracket part is translational."""
+    import numpy as np
+
+    from geogait import se2
+
+    n = _nums(notebook_numbers, "05_control_knobs")
+    (row,) = [v for v in n["sliding"] if v["u2"] == 1.0]
+    z13, z = np.array(row["z13"]), np.array(row["z"])
+    z24 = se2.compose(se2.inverse(z13), z)
+    want = 2 * abs(np.sin(z13[2] / 2)) * np.hypot(z24[0], z24[1])
+    assert n["sum_minus_product_u2_plus1_theta"] < 1e-12
+    assert n["sum_minus_product_u2_plus1_xy"] == pytest.approx(want, rel=1e-9)
+    assert n["sum_minus_product_u2_plus1_formula"] == pytest.approx(want, rel=1e-9)
+    assert want > 0.1
+
+
+def test_05_negating_u1_reverses_a_subgait_only_for_an_even_window(notebook_numbers):
+    """t0 != tpi: u1 = -1 covers the window (-t0, tpi), not (-tpi, t0) reversed. Its
+    displacement is the inverse of the subgait with t0 and tpi exchanged, not of u1 = +1."""
+    import numpy as np
+
+    from geogait import se2
+
+    n = _nums(notebook_numbers, "05_control_knobs")
+    t0, tpi = n["uneven_t0"], n["uneven_tpi"]
+    assert t0 != tpi
+    wp, wm = n["uneven_window_u1_plus1"], n["uneven_window_u1_minus1"]
+    assert sorted(wp) != pytest.approx(sorted(wm))  # a different arc ...
+    assert abs(wp[1] - wp[0]) == pytest.approx(t0 + tpi) == abs(wm[1] - wm[0])  # ... as long
+    zp, zm = np.array(n["uneven_z_u1_plus1"]), np.array(n["uneven_z_u1_minus1"])
+    assert np.max(np.abs(zm - se2.inverse(zp))) > 1e-2
+    assert np.allclose(zm, se2.inverse(n["uneven_z_swapped_u1_plus1"]), atol=1e-12)
+    assert abs(zp[2]) > 1e-3 and zm[2] == pytest.approx(zp[2], abs=1e-9)  # mirror: same turn
+    assert n["uneven_minus1_vs_inverse"] > 1e-2 and n["uneven_minus1_vs_swapped_inverse"] < 1e-12
+
+
 def test_05_figures_saved(notebook_numbers):
     n = _nums(notebook_numbers, "05_control_knobs")
     assert {"05_fig5a_scaling", "05_fig5b_sliding"} <= set(n["figures"])
