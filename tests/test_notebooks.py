@@ -669,6 +669,49 @@ def test_06_translational_anisotropy(notebook_numbers):
     assert n["anisotropy_slope_x"] > 2.5
 
 
+def test_06_anisotropy_depends_on_the_reference_shape(notebook_numbers):
+    """Along the theta-panel's zero contour the sideways step is first order in the gain
+    wherever S13's x-panel is not zero; at alpha* = 0, where it is, third order.
+
+    Cross-check: to first order a subgait moves by -u1 (t0 + tpi) dz(alpha*), so the
+    forward/sideways ratio is |dz_y / dz_x| at alpha*, and the sideways trot (-a, a) steps
+    2 a (t0 + tpi) |dz_x| (the two mirror subgaits add).
+    """
+    import numpy as np
+
+    n = chapter(notebook_numbers, "06_anisotropy")
+    c = np.array(n["reference_c"])
+    fwd, side = np.array(n["reference_forward"]), np.array(n["reference_sideways"])
+    ratio, dz = np.array(n["reference_ratio"]), np.array(n["reference_dz13"])
+    a, t = n["reference_gain"], 0.8 + 0.8
+    assert np.allclose(ratio, fwd / side)
+    assert np.max(np.abs(dz[:, 2])) < 1e-12  # every alpha* = (c, c) is on the zero contour
+    k0, k4 = int(np.flatnonzero(c == 0.0)[0]), int(np.flatnonzero(c == 0.4)[0])
+    assert abs(dz[k0, 0]) < 1e-12 and ratio[k0] > 100
+    assert side[k4] == pytest.approx(2 * a * t * abs(dz[k4, 0]), rel=0.05)
+    assert fwd[k4] == pytest.approx(2 * a * t * abs(dz[k4, 1]), rel=0.05)
+    assert ratio[k4] == pytest.approx(abs(dz[k4, 1] / dz[k4, 0]), rel=0.05)
+    assert ratio[k4] < 5
+    far = np.abs(c) >= 0.2
+    assert np.allclose(ratio[far], np.abs(dz[far, 1] / dz[far, 0]), rtol=0.08)
+    half_side = n["reference_half_gain_sideways_ratio"]
+    assert half_side["0.4"] == pytest.approx(0.5, abs=0.03)  # first order
+    assert half_side["0"] == pytest.approx(0.5 ** 3, abs=0.02)  # third order
+    for v in n["reference_half_gain_forward_ratio"].values():
+        assert v == pytest.approx(0.5, abs=0.03)
+
+
+def test_06_speed_run_ends_are_the_exact_steps_not_the_published_ones(notebook_numbers):
+    import numpy as np
+
+    n = chapter(notebook_numbers, "06_anisotropy")
+    ends = np.cumsum([y * k for y, k in zip(n["speed_y_per_cycle"], n["speed_run_cycles"])])
+    assert n["speed_end_y"] == pytest.approx(list(ends), abs=1e-9)  # straight course
+    pub = n["speed_published_end_y"]
+    assert len(pub) == 3
+    assert all(abs(e - p) > 0.01 for e, p in zip(n["speed_end_y"], pub))
+
+
 def test_07_forward_trot_turns_only_across_the_diagonal(notebook_numbers):
     n = chapter(notebook_numbers, "07_steering")
     assert n["forward_theta_max_diag"] < 1e-10
