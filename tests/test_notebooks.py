@@ -762,6 +762,45 @@ def test_07_composite_turns_cancel(notebook_numbers):
     assert abs(n["composite_final_pose"][2]) < 1e-9  # every turn is undone by its mirror gait
 
 
+def test_07_sliding_rotation_commutes_and_the_bracket_is_translational(notebook_numbers):
+    """Over the sliding square the product and the paper's sum share their rotation (SO(2)
+    commutes) and differ in translation; the rotation is first order in the slides, with
+    twice the slope of one slid subgait (chapter 5's analytic slope)."""
+    n = chapter(notebook_numbers, "07_steering")
+    n5 = _nums(notebook_numbers, "05_control_knobs")
+    for trot in ("forward", "right"):
+        assert n[f"{trot}_sum_theta_diff"] < 1e-12
+        assert n[f"{trot}_sum_xy_diff"] > 0.05
+    assert n["forward_theta_slope_anti"] == pytest.approx(2 * n5["theta_slope_predicted"], rel=0.01)
+
+
+def test_07_negating_u1_13_negates_its_rotation_because_t0_equals_tpi(notebook_numbers):
+    import numpy as np
+
+    n = chapter(notebook_numbers, "07_steering")
+    th, u2 = np.array(n["s13_theta_u1_plus1"]), np.array(n["s13_theta_u1_flip_slides"])
+    assert np.max(np.abs(th)) > 0.1 and np.allclose(th, -th[::-1], atol=1e-12)  # odd in u2
+    assert np.allclose(u2, -u2[::-1])
+    assert n["s13_theta_u1_flip_residual"] < 1e-12
+
+
+def test_07_only_the_cycle_ends_lie_on_the_turning_circle(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert n["turning_radius_fit_rel_err_max"] < 1e-6
+    off = n["path_off_circle"]
+    assert len(off) == len(n["turning_labels"]) and min(off) > 1e-2  # the path wobbles
+    assert n["path_off_circle_max"] == max(off)
+
+
+def test_07_composite_end_differs_from_the_published_one(notebook_numbers):
+    import math
+
+    n = chapter(notebook_numbers, "07_steering")
+    (x, y, _), (px, py) = n["composite_final_pose"], n["composite_published_end_xy"]
+    assert n["composite_end_gap"] == pytest.approx(math.hypot(x - px, y - py), abs=1e-12)
+    assert n["composite_end_gap"] > 1.0  # far beyond the last digit of the reading
+
+
 # --- end chapters 06-07 ---
 
 
