@@ -686,6 +686,7 @@ def test_06_anisotropy_depends_on_the_reference_shape(notebook_numbers):
     a, t = n["reference_gain"], 0.8 + 0.8
     assert np.allclose(ratio, fwd / side)
     assert np.max(np.abs(dz[:, 2])) < 1e-12  # every alpha* = (c, c) is on the zero contour
+    assert n["reference_theta_max"] < 1e-10  # ... so these trots never turn
     k0, k4 = int(np.flatnonzero(c == 0.0)[0]), int(np.flatnonzero(c == 0.4)[0])
     assert abs(dz[k0, 0]) < 1e-12 and ratio[k0] > 100
     assert side[k4] == pytest.approx(2 * a * t * abs(dz[k4, 0]), rel=0.05)
