@@ -290,18 +290,73 @@ def test_01_example_stance_runs_clockwise_against_the_flow_as_the_chapter_says(n
     assert n["example_stance_sense"] == "clockwise"
 
 
-def test_02_paper_orientation_gives_the_group_inverse(notebook_numbers):
-    """The paper's "+" example (the same arc run along DeltaAlpha_F) moves the body by z^-1."""
+def test_02_anticlockwise_stance_gives_the_group_inverse(notebook_numbers):
+    """The same arc run anticlockwise, along DeltaAlpha_F like the paper's "+" example
+    (u1 = -1), moves the body by z^-1."""
     import numpy as np
 
     from geogait.mechanics import se2
 
     n = _ch(notebook_numbers, "02_f_contours")
-    z, zp = np.array(n["z_closed_form"]), np.array(n["z_paper_orientation"])
+    z, zp = np.array(n["z_closed_form"]), np.array(n["z_anticlockwise"])
     assert np.allclose(zp, se2.inverse(z), atol=1e-12)
     assert np.allclose(se2.compose(z, zp), 0.0, atol=1e-12)  # one after the other: no motion
-    assert z[1] < -0.1 < 0.1 < zp[1]  # ours runs along -y, the paper's along +y
-    assert n["paper_orientation_vs_inverse"] < 1e-12
+    assert z[1] < -0.1 < 0.1 < zp[1]  # ours runs along -y, the anticlockwise one along +y
+    assert n["anticlockwise_vs_inverse"] < 1e-12
+
+
+def test_01_summed_body_velocities_are_not_the_displacement(notebook_numbers):
+    """-int A dalpha adds body-frame velocities; only its rotation is the displacement's.
+
+    Independent checks: the ODE reconstruction of chapter 1 equals chapter 2's closed form;
+    turning each velocity by the heading accrued so far turns the sum into the
+    reconstruction; around a closed level set the reconstruction closes, the sum does not.
+    """
+    import numpy as np
+
+    n = _ch(notebook_numbers, "01_four_bar_connection")
+    n2 = _ch(notebook_numbers, "02_f_contours")
+    total, rec = np.array(n["velocity_sum_stance"]), np.array(n["reconstruction_stance_ode"])
+    assert np.allclose(rec, n2["z_closed_form"], atol=1e-9)  # two methods, two chapters
+    assert abs(total[2] - rec[2]) < 1e-9  # rotations commute: theta is exact
+    assert np.max(np.abs(total[:2] - rec[:2])) > 0.05  # translations are not
+    assert n["velocity_sum_vs_reconstruction_xy"] == pytest.approx(
+        np.max(np.abs(total[:2] - rec[:2])), abs=1e-12)
+    assert np.allclose(n["velocity_sum_stance_turned"], rec, atol=1e-8)
+    loop = np.array(n["velocity_sum_loop"])
+    assert abs(loop[2]) < 1e-9 and np.hypot(loop[0], loop[1]) > 0.1  # not zero round a loop
+    assert np.max(np.abs(n["reconstruction_loop_ode"])) < 1e-9  # holonomy: the body returns
+    assert n["level_set_period"] == pytest.approx(n2["level_set_period"], abs=1e-9)
+
+
+def test_02_singular_shapes_admit_every_shape_velocity_to_first_order(notebook_numbers):
+    """At a critical point of F omega loses rank: nothing slips to first order (rank-nullity:
+    a rank-3 4x5 matrix has a 2-D null space, against 1-D at the generic shape of ch. 1)."""
+    n = _ch(notebook_numbers, "02_f_contours")
+    n1 = _ch(notebook_numbers, "01_four_bar_connection")
+    ranks = n["pfaffian_rank_at_critical_points"]
+    assert len(ranks) == n["n_critical"] and set(ranks) == {3}
+    assert n1["omega_rank"] == 4  # generic shape: one admissible direction
+    assert n["pfaffian_null_dim_at_maximum"] == 5 - 3
+    assert n["admissible_shape_dims_at_maximum"] == 2  # every shape direction
+    assert n["pfaffian_residual_unit_shape_velocities_at_maximum"] < 1e-12
+
+
+def test_02_grid_maximum_is_the_singular_maximum(notebook_numbers):
+    """An odd symmetric grid contains the origin, so its largest F is F(0) = (1 + 2 + 1)^2."""
+    n = _ch(notebook_numbers, "02_f_contours")
+    assert n["grid"] % 2 == 1 and n["grid_has_origin"] is True
+    assert n["F_grid_max"] == pytest.approx((1 + 2 + 1) ** 2, abs=1e-12)
+
+
+def test_03_negating_u1_keeps_the_rotation_of_an_off_centre_window(notebook_numbers):
+    """With t0 != tpi, u1 = -1 covers the window mirrored about alpha*, not the same arc
+    reversed; the theta-panel is odd under that mirror, so the rotation keeps its sign."""
+    n = _ch(notebook_numbers, "03_panels")
+    assert n["offcentre_t0"] != n["offcentre_tpi"]
+    th, th_neg = n["offcentre_theta"], n["offcentre_theta_u1_minus1"]
+    assert abs(th) > 1e-3
+    assert th_neg == pytest.approx(th, abs=1e-9)  # not -th, which reversing the arc gives
 
 
 # --- end chapters 01-03 ---
@@ -503,6 +558,63 @@ def test_05_u1_flip_gives_the_group_inverse(notebook_numbers):
     assert n["u1_flip_inverse_residual"] < 1e-12
 
 
+def test_04_four_units_are_two_between_hips_plus_a_leg_each_side(notebook_numbers):
+    n = _nums(notebook_numbers, "04_trot")
+    assert n["hip_span"] == pytest.approx(2.0, abs=1e-12)  # unit hip offsets: -1 to 1
+    leg = 1.0
+    assert n["foot_span_legs_out"] == pytest.approx(n["hip_span"] + 2 * leg, abs=1e-12)
+    assert n["foot_span_legs_fore_aft"] == pytest.approx(n["hip_span"] + 2 * leg, abs=1e-12)
+
+
+def test_05_theta_slope_in_u2_is_first_order(notebook_numbers):
+    """The rotation is the theta-panel integral: linear in u2 near 0, with the slope that
+    differentiating the window predicts (no second-order bracket term)."""
+    n = _nums(notebook_numbers, "05_control_knobs")
+    pred = n["theta_slope_predicted"]
+    assert abs(pred) > 0.05
+    assert n["theta_slope_small_step"] == pytest.approx(pred, rel=1e-3)
+    th = {v["u2"]: v["z13"][2] for v in n["sliding"]}
+    for u in (0.5, 1.0):  # still close to linear over the input range
+        assert th[u] / u == pytest.approx(pred, rel=0.05)
+
+
+def test_05_sum_misses_the_product_only_in_translation(notebook_numbers):
+    """z13 z24 - (z13 + z24) = ((R(theta13) - I) z24_xy, 0): the bracket part is translational."""
+    import numpy as np
+
+    from geogait import se2
+
+    n = _nums(notebook_numbers, "05_control_knobs")
+    (row,) = [v for v in n["sliding"] if v["u2"] == 1.0]
+    z13, z = np.array(row["z13"]), np.array(row["z"])
+    z24 = se2.compose(se2.inverse(z13), z)
+    want = 2 * abs(np.sin(z13[2] / 2)) * np.hypot(z24[0], z24[1])
+    assert n["sum_minus_product_u2_plus1_theta"] < 1e-12
+    assert n["sum_minus_product_u2_plus1_xy"] == pytest.approx(want, rel=1e-9)
+    assert n["sum_minus_product_u2_plus1_formula"] == pytest.approx(want, rel=1e-9)
+    assert want > 0.1
+
+
+def test_05_negating_u1_reverses_a_subgait_only_for_an_even_window(notebook_numbers):
+    """t0 != tpi: u1 = -1 covers the window (-t0, tpi), not (-tpi, t0) reversed. Its
+    displacement is the inverse of the subgait with t0 and tpi exchanged, not of u1 = +1."""
+    import numpy as np
+
+    from geogait import se2
+
+    n = _nums(notebook_numbers, "05_control_knobs")
+    t0, tpi = n["uneven_t0"], n["uneven_tpi"]
+    assert t0 != tpi
+    wp, wm = n["uneven_window_u1_plus1"], n["uneven_window_u1_minus1"]
+    assert sorted(wp) != pytest.approx(sorted(wm))  # a different arc ...
+    assert abs(wp[1] - wp[0]) == pytest.approx(t0 + tpi) == abs(wm[1] - wm[0])  # ... as long
+    zp, zm = np.array(n["uneven_z_u1_plus1"]), np.array(n["uneven_z_u1_minus1"])
+    assert np.max(np.abs(zm - se2.inverse(zp))) > 1e-2
+    assert np.allclose(zm, se2.inverse(n["uneven_z_swapped_u1_plus1"]), atol=1e-12)
+    assert abs(zp[2]) > 1e-3 and zm[2] == pytest.approx(zp[2], abs=1e-9)  # mirror: same turn
+    assert n["uneven_minus1_vs_inverse"] > 1e-2 and n["uneven_minus1_vs_swapped_inverse"] < 1e-12
+
+
 def test_05_figures_saved(notebook_numbers):
     n = _nums(notebook_numbers, "05_control_knobs")
     assert {"05_fig5a_scaling", "05_fig5b_sliding"} <= set(n["figures"])
@@ -557,6 +669,50 @@ def test_06_translational_anisotropy(notebook_numbers):
     assert n["anisotropy_slope_x"] > 2.5
 
 
+def test_06_anisotropy_depends_on_the_reference_shape(notebook_numbers):
+    """Along the theta-panel's zero contour the sideways step is first order in the gain
+    wherever S13's x-panel is not zero; at alpha* = 0, where it is, third order.
+
+    Cross-check: to first order a subgait moves by -u1 (t0 + tpi) dz(alpha*), so the
+    forward/sideways ratio is |dz_y / dz_x| at alpha*, and the sideways trot (-a, a) steps
+    2 a (t0 + tpi) |dz_x| (the two mirror subgaits add).
+    """
+    import numpy as np
+
+    n = chapter(notebook_numbers, "06_anisotropy")
+    c = np.array(n["reference_c"])
+    fwd, side = np.array(n["reference_forward"]), np.array(n["reference_sideways"])
+    ratio, dz = np.array(n["reference_ratio"]), np.array(n["reference_dz13"])
+    a, t = n["reference_gain"], 0.8 + 0.8
+    assert np.allclose(ratio, fwd / side)
+    assert np.max(np.abs(dz[:, 2])) < 1e-12  # every alpha* = (c, c) is on the zero contour
+    assert n["reference_theta_max"] < 1e-10  # ... so these trots never turn
+    k0, k4 = int(np.flatnonzero(c == 0.0)[0]), int(np.flatnonzero(c == 0.4)[0])
+    assert abs(dz[k0, 0]) < 1e-12 and ratio[k0] > 100
+    assert side[k4] == pytest.approx(2 * a * t * abs(dz[k4, 0]), rel=0.05)
+    assert fwd[k4] == pytest.approx(2 * a * t * abs(dz[k4, 1]), rel=0.05)
+    assert ratio[k4] == pytest.approx(abs(dz[k4, 1] / dz[k4, 0]), rel=0.05)
+    assert ratio[k4] < 5
+    far = np.abs(c) >= 0.2
+    assert np.allclose(ratio[far], np.abs(dz[far, 1] / dz[far, 0]), rtol=0.08)
+    half_side = n["reference_half_gain_sideways_ratio"]
+    assert half_side["0.4"] == pytest.approx(0.5, abs=0.03)  # first order
+    assert half_side["0"] == pytest.approx(0.5 ** 3, abs=0.02)  # third order
+    for v in n["reference_half_gain_forward_ratio"].values():
+        assert v == pytest.approx(0.5, abs=0.03)
+
+
+def test_06_speed_run_ends_are_the_exact_steps_not_the_published_ones(notebook_numbers):
+    import numpy as np
+
+    n = chapter(notebook_numbers, "06_anisotropy")
+    ends = np.cumsum([y * k for y, k in zip(n["speed_y_per_cycle"], n["speed_run_cycles"])])
+    assert n["speed_end_y"] == pytest.approx(list(ends), abs=1e-9)  # straight course
+    pub = n["speed_published_end_y"]
+    assert len(pub) == 3
+    assert all(abs(e - p) > 0.01 for e, p in zip(n["speed_end_y"], pub))
+
+
 def test_07_forward_trot_turns_only_across_the_diagonal(notebook_numbers):
     n = chapter(notebook_numbers, "07_steering")
     assert n["forward_theta_max_diag"] < 1e-10
@@ -605,6 +761,45 @@ def test_07_composite_turns_cancel(notebook_numbers):
     n = chapter(notebook_numbers, "07_steering")
     assert n["composite_labels"] == list(range(4, 16))
     assert abs(n["composite_final_pose"][2]) < 1e-9  # every turn is undone by its mirror gait
+
+
+def test_07_sliding_rotation_commutes_and_the_bracket_is_translational(notebook_numbers):
+    """Over the sliding square the product and the paper's sum share their rotation (SO(2)
+    commutes) and differ in translation; the rotation is first order in the slides, with
+    twice the slope of one slid subgait (chapter 5's analytic slope)."""
+    n = chapter(notebook_numbers, "07_steering")
+    n5 = _nums(notebook_numbers, "05_control_knobs")
+    for trot in ("forward", "right"):
+        assert n[f"{trot}_sum_theta_diff"] < 1e-12
+        assert n[f"{trot}_sum_xy_diff"] > 0.05
+    assert n["forward_theta_slope_anti"] == pytest.approx(2 * n5["theta_slope_predicted"], rel=0.01)
+
+
+def test_07_negating_u1_13_negates_its_rotation_because_t0_equals_tpi(notebook_numbers):
+    import numpy as np
+
+    n = chapter(notebook_numbers, "07_steering")
+    th, u2 = np.array(n["s13_theta_u1_plus1"]), np.array(n["s13_theta_u1_flip_slides"])
+    assert np.max(np.abs(th)) > 0.1 and np.allclose(th, -th[::-1], atol=1e-12)  # odd in u2
+    assert np.allclose(u2, -u2[::-1])
+    assert n["s13_theta_u1_flip_residual"] < 1e-12
+
+
+def test_07_only_the_cycle_ends_lie_on_the_turning_circle(notebook_numbers):
+    n = chapter(notebook_numbers, "07_steering")
+    assert n["turning_radius_fit_rel_err_max"] < 1e-6
+    off = n["path_off_circle"]
+    assert len(off) == len(n["turning_labels"]) and min(off) > 1e-2  # the path wobbles
+    assert n["path_off_circle_max"] == max(off)
+
+
+def test_07_composite_end_differs_from_the_published_one(notebook_numbers):
+    import math
+
+    n = chapter(notebook_numbers, "07_steering")
+    (x, y, _), (px, py) = n["composite_final_pose"], n["composite_published_end_xy"]
+    assert n["composite_end_gap"] == pytest.approx(math.hypot(x - px, y - py), abs=1e-12)
+    assert n["composite_end_gap"] > 1.0  # far beyond the last digit of the reading
 
 
 # --- end chapters 06-07 ---
