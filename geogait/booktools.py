@@ -691,7 +691,7 @@ def critical_points_table(points) -> str:
     rows = []
     for c in points:
         a = wrap(np.asarray(c.alpha, float)) + 0.0
-        rows.append([f"({a[0]:.4f}, {a[1]:.4f})", f"{c.F:.6f}", c.kind,
+        rows.append([f"({a[0]:.4f}, {a[1]:.4f})", _fmt_num(c.F, ".6g", 1e-12), c.kind,
                      "yes" if c.in_window else "no"])
     return markdown_table([r"shape $(\alpha_1, \alpha_2)$ (rad)", "$F$", "kind",
                            "in the window"], rows)
@@ -786,7 +786,7 @@ def cross_check_table(rows) -> str:
 
     >>> row = dict(label=5, radius=-8.3678, fit=8.3678, sum_diff=0.0799, ode_diff=2.7e-13)
     >>> print(cross_check_table([row]).splitlines()[-1])
-    | 5 | -8.3678 | 8.3678 | 0.0e+00 | 7.99e-02 | 2.7e-13 |
+    | 5 | -8.3678 | 8.3678 | 0 | 7.99e-02 | 2.7e-13 |
     """
     header = ["gait", r"$r_\phi$ (paper eq. 16)", "fitted circle", "rel. difference",
               r"max $\lvert z_{product} - z_{sum}\rvert$", r"max $\lvert z_{fast} - z_{ODE}\rvert$"]
@@ -795,7 +795,7 @@ def cross_check_table(rows) -> str:
         turns = np.isfinite(w["radius"])
         rel = abs(abs(w["fit"]) - abs(w["radius"])) / abs(w["radius"]) if turns else None
         body.append([str(w["label"]), _radius(w["radius"], "+.4f"),
-                     f"{w['fit']:.4f}" if turns else "-", f"{rel:.1e}" if turns else "-",
+                     f"{w['fit']:.4f}" if turns else "-", f"{rel:.2g}" if turns else "-",
                      f"{w['sum_diff']:.2e}", f"{w['ode_diff']:.1e}"])
     return markdown_table(header, body)
 

@@ -59,14 +59,19 @@ def save_figure(fig, out_dir, name: str, formats=("png", "svg"), dpi: int = 150)
     """Write ``fig`` as ``<out_dir>/figures/<name>.<fmt>`` for each format, atomically.
 
     Returns the list of written paths.  ``name`` follows the paper panel, e.g.
-    ``"fig4b_trot_trajectory"``.
+    ``"fig4b_trot_trajectory"``.  A PNG carries two text chunks, ``geogait:dpi`` and
+    ``geogait:min_font_pt`` (the smallest text, :func:`legibility`): with the width it is
+    shown at, they give the height of that text on the reader's screen (the book's
+    browser test checks it).
     """
     folder = Path(out_dir) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
+    small = legibility(fig)["min_font_pt"]
+    meta = {"png": {"geogait:dpi": f"{dpi:g}", "geogait:min_font_pt": f"{small:g}"}}
     paths = []
     for fmt in formats:
         paths.append(atomic_write(folder / f"{name}.{fmt}", lambda fh, fmt=fmt: fig.savefig(
-            fh, format=fmt, dpi=dpi, bbox_inches="tight")))
+            fh, format=fmt, dpi=dpi, bbox_inches="tight", metadata=meta.get(fmt))))
     return paths
 
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.text import Text
 
 from .._io import atomic_paths
 from ..errors import InputRangeError, ShapeInputError
@@ -440,7 +441,10 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
                     print(f"  frame {n} of {len(idx)}", flush=True)
                 yield rgba
 
-        meta = {"geogait_version": __version__, "kind": "geogait animation", **params}
+        small = min(t.get_fontsize() for t in fig.findobj(Text)
+                    if t.get_visible() and t.get_text().strip())
+        meta = {"geogait_version": __version__, "kind": "geogait animation", **params,
+                "min_font_pt": float(small)}  # the book's browser test reads it off the poster
         path.parent.mkdir(parents=True, exist_ok=True)
         poster = path.with_suffix(".png")
         with atomic_paths(path, poster) as (tmp_video, tmp_poster):
