@@ -162,8 +162,9 @@ class FigurePublisher:
     formats : sequence of str
         File formats; must contain ``"png"`` when gluing.
     dpi : int
-        Resolution of the raster formats: 120 dpi makes a 7.7 in figure 924 px wide, sharp in
-        the 770 px column; the SVG beside it is the full-resolution copy.
+        Resolution of the raster formats: 96 dpi makes a 7.0 in figure (``MAX_WIDTH_IN``)
+        672 px wide, the text column at a 1280 px screen, so that it is shown pixel for
+        pixel and a point of text is 4/3 px; the SVG beside it is the full-resolution copy.
     glue : bool
         Glue each figure with :func:`myst_nb.glue` (needs myst-nb, inside a notebook).
         ``False`` only saves and closes.
@@ -189,7 +190,7 @@ class FigurePublisher:
     (['00_demo'], False)
     """
 
-    def __init__(self, out_dir, prefix: str, formats=("png", "svg"), dpi: int = 120,
+    def __init__(self, out_dir, prefix: str, formats=("png", "svg"), dpi: int = 96,
                  glue: bool = True):
         self.out_dir = Path(out_dir)
         self.prefix = prefix
@@ -314,6 +315,9 @@ def run_it_yourself(recordings=(), *, folder: str = "../recordings", markdown: b
             f"for the viewer in your browser); a downloaded file opens with "
             f"`rerun {first}.rrd`. The JSON file beside each recording lists the parameters "
             "and the versions that wrote it.",
+            "",
+            "**The chapter's recordings**, each with the command that replays it and its "
+            "two files:",
             "",
             "| recording | replay | download | parameters and versions |",
             "|---|---|---|---|",

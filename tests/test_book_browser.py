@@ -23,13 +23,49 @@ Chromium through Playwright and fails, naming the page and the problem, on
   book, whose chapters save no SVG) a figure image that does not link to its SVG;
 * an animation that does not play: a ``<video>`` without controls, poster or
   ``preload="none"``, one that was loaded before play was pressed, or one whose
-  ``currentTime`` does not advance after ``play()``.
+  ``currentTime`` does not advance after ``play()``;
+* in a chapter page, a table whose caption is not numbered "Table NN.k" (the book's
+  Sphinx extension captions a table from the bold-led paragraph before it, else from its
+  section title: tools/geogait_sphinx.py);
+* in a chapter page, code leftovers in the prose (the visible text outside code blocks,
+  inline code and math; tables and captions included), :data:`LEFTOVERS`: numpy's print of
+  an array (``[ 0.7419 -0.1927]``), a bare ``True`` or ``False`` (a glued boolean), an exact
+  zero in scientific notation (``0.0e+00``), a per-machine timing (``0.6 ms``, "on this
+  machine"); and a debug line in a cell's printed output (:data:`DEBUG_LINE`: a line about
+  the machinery, workers, caches, elapsed time, progress, a ``name: (9, 9, 3)`` shape dump,
+  or anything written to stderr).
+
+Layout, at both reader's screens of :data:`VIEWPORTS`, 1280 x 900 (a laptop: sidebar,
+672 px text column) and 768 x 1024 (a tablet: the sidebar hidden behind its toggle), for
+every page (:func:`layout_problems`):
+
+* horizontal overflow: the page scrolls sideways, or an element of the article (a table
+  or its scroll container, a figure, an image, a video, a cell output, displayed math, a
+  paragraph or list) is wider than the text column or hides content behind a horizontal
+  scroll bar. Code blocks (``pre``) are exempt: a long code line scrolls by design;
+* figure text smaller than :data:`MIN_FIGURE_TEXT_PX` on the screen. A PNG figure is
+  drawn at ``dpi`` pixels per inch with its smallest text ``min_font_pt`` points high
+  (``save_figure`` writes both into the PNG, ``geogait:dpi`` and ``geogait:min_font_pt``;
+  an animation's poster carries them in its ``Description``). In the image that text is
+  ``min_font_pt / 72 * dpi`` pixels (an em, the font size), and the browser scales the
+  image by ``displayed width / natural width``; so the reader sees
+  ``min_font_pt / 72 * dpi * displayed / natural`` CSS px. The font size, not the glyph
+  height, is measured (it is what CSS calls a 9 px font); it is exact for every figure,
+  raster or vector, and needs no image analysis.
+
+Navigation (:func:`test_sidebar_toggles_reach_the_chapter_list`): at 768 px a click on
+the visible sidebar toggle opens the chapter list (and the secondary toggle the page's
+contents), at 1280 px it collapses the sidebar and a second click brings it back (the
+themes' toggles did nothing with sphinx-book-theme 1.3.0 and pydata-sphinx-theme 0.17.1).
+Search (:func:`test_search_snippets_show_no_tex`): the result snippets of a few queries
+show math as text, no raw TeX.
 
 :func:`test_site_weight` fails when the whole built site reaches :data:`SITE_MAX`.
 Both tests record what they measured: each page's weight and load times go to a table,
 printed and written to ``build/page_weights.md`` (:func:`weight_table`).
 
-A full-page screenshot of each page goes to ``build/screenshots/``. The nox session
+A full-page screenshot of each page goes to ``build/screenshots/`` (at 1280 px) and
+``build/screenshots/768/``. The nox session
 ``browser`` builds the book first (session ``book``). ``GEOGAIT_BOOK_HTML`` checks another
 built book (for example the smoke book, ``build/smoke/book/_build/html``, of
 ``nox -s book -- smoke``); ``GEOGAIT_PAGE_WEIGHTS`` writes the table elsewhere.
@@ -75,7 +111,29 @@ MACHINE_PATHS = sorted({str(layout.ROOT), str(Path.home()), sys.prefix,
                         tempfile.gettempdir().rstrip("/") + "/", "PosixPath("}, key=len)
 CHAPTER = re.compile(r"^(\d\d)_[^/]*\.html$")
 FIGURE_NUMBER = re.compile(r"^Figure (\d+)\.(\d+)$")
+TABLE_NUMBER = re.compile(r"^Table (\d+)\.(\d+)$")
 BASE64_IMAGE = re.compile(r"data:image/(png|jpeg|gif);base64,")
+#: The reader's screens every page is laid out at (name: viewport).
+VIEWPORTS = {"1280": {"width": 1280, "height": 900}, "768": {"width": 768, "height": 1024}}
+#: The smallest figure text (font size, CSS px) a reader may be given.
+MIN_FIGURE_TEXT_PX = 9.0
+#: Code leftovers in the prose of a chapter page: (what it is, pattern).
+LEFTOVERS = [
+    ("a raw numpy array", re.compile(r"\[\s*[-+]?\d+\.\d*(?:e[-+]?\d+)?\s+[-+]?\d")),
+    ("a bare True or False", re.compile(r"\b(?:True|False)\b")),
+    ("an exact zero as 0.0e+00", re.compile(r"(?<![\d.])[-+]?0\.0*e[-+]?0+\b")),
+    ("a per-machine timing", re.compile(r"\b\d+(?:\.\d+)?\s?(?:ms|µs|us)\b|\bon this machine\b",
+                                       re.I)),
+]
+#: A debug line in a cell's printed output (stdout; anything on stderr is one too).
+DEBUG_LINE = re.compile(r"\bworkers?\b|\bcache[ds]?\b|\belapsed\b|\btook\b|\bprogress\b"
+                        r"|\bDEBUG\b|\b\d+ of \d+ (?:frames|cells|tasks)\b"
+                        r"|^\s*[\w .-]+:\s*\(\d+(?:,\s*\d+)+\)", re.I | re.M)
+#: Text that is still TeX: what a search snippet must not show (a TeX command, a math
+#: delimiter, ``$$``, a braced sub- or superscript; ``\n`` in code is no TeX).
+TEX_LEFT = re.compile(r"\\[A-Za-z]{2,}|\\[()\[\]{}]|\$\$|[_^]\{")
+#: Queries of the search test, each found in pages with math.
+SEARCH_QUERIES = ("scaling", "stance", "holonomy")
 #: A reader's link for the load-time estimate of a first visit (bits per second).
 SLOW_LINK = 4_000_000
 CHROMIUM_FLAGS = [
@@ -200,6 +258,79 @@ async () => {
 }
 """
 
+PROSE = r"""
+() => {
+  // the visible text of the article outside code and math, one string per block
+  const skip = 'pre, code, kbd, samp, script, style, textarea, mjx-container, .highlight, '
+             + '.sig, .math';
+  const out = [];
+  const article = document.querySelector('article') || document.body;
+  const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
+  let block = null, text = '';
+  while (walker.nextNode()) {
+    const el = walker.currentNode.parentElement;
+    if (!el || el.closest(skip) || !el.getClientRects().length) continue;
+    const b = el.closest('p, li, td, th, figcaption, caption, dd, dt, h1, h2, h3, h4, div');
+    if (b !== block) { if (text.trim()) out.push(text); block = b; text = ''; }
+    text += walker.currentNode.textContent;
+  }
+  if (text.trim()) out.push(text);
+  return out.map(t => t.replace(/\s+/g, ' ').trim());
+}
+"""
+
+STREAMS = """
+() => Array.from(document.querySelectorAll('.cell_output .output.stream, '
+                                           + '.cell_output .output.stderr'))
+  .map(o => ({stderr: o.classList.contains('stderr'), text: o.textContent}))
+"""
+
+TABLES = """
+() => Array.from(document.querySelectorAll('article table')).map((t, k) => {
+  const number = t.querySelector('caption .caption-number');
+  return {id: t.id || `(table ${k + 1}, no id)`,
+          number: number ? number.textContent.trim() : null,
+          head: t.textContent.trim().replace(/\\s+/g, ' ').slice(0, 60)};
+})
+"""
+
+LAYOUT = """
+() => {
+  const doc = document.documentElement;
+  const out = {scroll: [doc.scrollWidth, doc.clientWidth], wide: [], figures: []};
+  const article = document.querySelector('article.bd-article');
+  if (!article) return out;
+  const box = article.getBoundingClientRect(), style = getComputedStyle(article);
+  const left = box.left + parseFloat(style.paddingLeft) - 1;
+  const right = box.right - parseFloat(style.paddingRight) + 1;
+  const blocks = 'table, .pst-scrollable-table-container, figure, img, video, .cell_output, '
+               + '.output, div.math, mjx-container[display="true"], p, li, dl, blockquote';
+  for (const el of article.querySelectorAll(blocks)) {
+    if (el.closest('pre')) continue;
+    const b = el.getBoundingClientRect();
+    if (!b.width) continue;
+    const what = el.tagName.toLowerCase() + (el.className ? '.' + String(el.className)
+                 .split(' ')[0] : '') + ' "' + el.textContent.trim().replace(/\\s+/g, ' ')
+                 .slice(0, 50) + '"';
+    const scrolls = getComputedStyle(el).overflowX !== 'visible';
+    if (scrolls && el.scrollWidth > el.clientWidth + 1)
+      out.wide.push(`${what} hides ${el.scrollWidth - el.clientWidth} px behind a scroll bar`);
+    else if (b.right > right || b.left < left)
+      out.wide.push(`${what} reaches ${Math.round(b.left)}-${Math.round(b.right)} px, the `
+                    + `column is ${Math.round(left)}-${Math.round(right)} px`);
+  }
+  for (const f of article.querySelectorAll('figure')) {
+    for (const img of f.querySelectorAll('img'))
+      out.figures.push({id: f.id, src: img.getAttribute('src'), natural: img.naturalWidth,
+                        shown: img.getBoundingClientRect().width, video: false});
+    for (const v of f.querySelectorAll('video'))
+      out.figures.push({id: f.id, src: v.getAttribute('poster'), natural: null,
+                        shown: v.getBoundingClientRect().width, video: true});
+  }
+  return out;
+}
+"""
+
 LOAD_TIME = """
 () => {
   const nav = performance.getEntriesByType('navigation')[0];
@@ -308,6 +439,89 @@ def figure_problems(rel: str, figures: list[dict], html_dir: Path) -> list[str]:
     return problems
 
 
+def table_problems(rel: str, tables: list[dict]) -> list[str]:
+    """A chapter's tables: captions numbered "Table NN.k" with the chapter's own number."""
+    match = CHAPTER.match(rel)
+    if not match:
+        return []
+    chapter, problems = int(match.group(1)), []
+    for table in tables:
+        number = TABLE_NUMBER.match(table["number"] or "")
+        if not number or int(number.group(1)) != chapter:
+            problems.append(f"table {table['id']} ({table['head']!r}): caption number "
+                            f"{table['number']!r} is not 'Table {chapter}.k' (introduce it "
+                            "with a bold-led paragraph, or give it a {table} caption)")
+    return problems
+
+
+def leftover_problems(rel: str, prose: list[str], streams: list[dict]) -> list[str]:
+    """Code leftovers in a chapter's prose (:data:`LEFTOVERS`) and debug lines in its
+    printed outputs (:data:`DEBUG_LINE`)."""
+    if not CHAPTER.match(rel):
+        return []
+    problems = []
+    for text in prose:
+        for what, pattern in LEFTOVERS:
+            if (m := pattern.search(text)):
+                problems.append(f"{what} in the prose: "
+                                f"{text[max(0, m.start() - 50):m.end() + 30]!r}")
+    for out in streams:
+        lines = [ln for ln in out["text"].splitlines() if ln.strip()]
+        bad = lines if out["stderr"] else [ln for ln in lines if DEBUG_LINE.search(ln)]
+        problems += [f"a debug line in a cell's {'stderr' if out['stderr'] else 'output'}: "
+                     f"{ln.strip()[:100]!r}" for ln in bad]
+    return problems
+
+
+def figure_font(html_dir: Path, rel: str, src: str, video: bool) -> tuple | None:
+    """``(min_font_pt, dpi, natural width px)`` a figure's PNG (or poster) records, or None."""
+    import json
+
+    from PIL import Image
+
+    path = (html_dir / rel).parent / unquote(urlsplit(src or "").path)
+    if not path.is_file():
+        return None
+    with Image.open(path) as img:
+        text, width = dict(getattr(img, "text", {})), img.size[0]
+    try:
+        if video:
+            meta = json.loads(text.get("Description", "{}"))
+            return float(meta["min_font_pt"]), float(meta["dpi"]), width
+        return float(text["geogait:min_font_pt"]), float(text["geogait:dpi"]), width
+    except (KeyError, ValueError):
+        return None
+
+
+def layout_problems(rel: str, layout_state: dict, html_dir: Path, view: str,
+                    texts: list | None = None) -> list[str]:
+    """Horizontal overflow and figure text under :data:`MIN_FIGURE_TEXT_PX` at ``view``.
+
+    ``texts``, if given, collects ``(px, page, figure id, view)`` for every figure.
+    """
+    problems = []
+    width, client = layout_state["scroll"]
+    if width > client:
+        problems.append(f"at {view} px the page scrolls sideways ({width} px wide)")
+    problems += [f"at {view} px, overflow: {w}" for w in layout_state["wide"]]
+    for fig in layout_state["figures"]:
+        font = figure_font(html_dir, rel, fig["src"], fig["video"])
+        if font is None:
+            problems.append(f"figure {fig['id']}: {fig['src']} records no font size and dpi "
+                            "(publish it with FigurePublisher)")
+            continue
+        pt, dpi, natural = font
+        px = pt / 72 * dpi * fig["shown"] / (fig["natural"] or natural)
+        if texts is not None:
+            texts.append((px, rel, fig["id"], view))
+        if px < MIN_FIGURE_TEXT_PX:
+            problems.append(f"at {view} px figure {fig['id']}: its smallest text is {px:.1f} px "
+                            f"on screen ({pt:g} pt at {dpi:g} dpi, shown at "
+                            f"{fig['shown']:.0f} of {fig['natural'] or natural} px), under "
+                            f"{MIN_FIGURE_TEXT_PX:g} px (draw it at the column's size)")
+    return problems
+
+
 def video_problems(videos: list[dict], loaded_before_play: list[str]) -> list[str]:
     """Animations: controls, poster, preload="none", not loaded early, and they play."""
     problems = [f"video loaded before play was pressed: {url}" for url in loaded_before_play]
@@ -324,7 +538,7 @@ def video_problems(videos: list[dict], loaded_before_play: list[str]) -> list[st
 
 
 def check_page(context, base: str, rel: str, redirect: str | None = None,
-               html_dir: Path = HTML) -> tuple[list[str], dict]:
+               html_dir: Path = HTML, texts: list | None = None) -> tuple[list[str], dict]:
     """Open one page; return its problems (empty if it is fine) and what it weighs.
 
     Saves a screenshot. For a redirect page (``redirect`` is its target) the checks run on
@@ -387,6 +601,9 @@ def check_page(context, base: str, rel: str, redirect: str | None = None,
             record.update(weigh(html_dir, base, rel, loaded))
             problems += weight_problems(record)
             problems += figure_problems(rel, page.evaluate(FIGURES), html_dir)
+            problems += table_problems(rel, page.evaluate(TABLES))
+            problems += leftover_problems(rel, page.evaluate(PROSE), page.evaluate(STREAMS))
+            problems += layout_problems(rel, page.evaluate(LAYOUT), html_dir, "1280", texts)
         early = [u for u in loaded if urlsplit(u).path.endswith(".mp4")]
         problems += video_problems(page.evaluate(PLAY_VIDEOS), early)
         shot = SCREENSHOTS / (rel.removesuffix(".html").replace("/", "__") + ".png")
@@ -396,6 +613,28 @@ def check_page(context, base: str, rel: str, redirect: str | None = None,
     finally:
         page.close()
     return problems, record
+
+
+def check_layout(context, base: str, rel: str, view: str, html_dir: Path = HTML,
+                 texts: list | None = None) -> list[str]:
+    """Open one page at another screen (``context``'s viewport, named ``view``): its
+    layout problems (:func:`layout_problems`); saves a screenshot."""
+    page = context.new_page()
+    page.route("**/*", lambda route: route.abort()
+               if urlsplit(route.request.url).hostname not in (None, "127.0.0.1")
+               else route.continue_())
+    try:
+        page.goto(f"{base}/{rel}", wait_until="load")
+        page.evaluate(WAIT_FOR_MATHJAX)
+        page.evaluate(BROKEN_IMAGES)  # every image loaded, so that it has its width
+        problems = layout_problems(rel, page.evaluate(LAYOUT), html_dir, view, texts)
+        shot = SCREENSHOTS / view / (rel.removesuffix(".html").replace("/", "__") + ".png")
+        page.screenshot(path=str(shot), full_page=True)
+    except Exception as exc:  # a timeout or crash is a problem of this page, not a test error
+        problems = [f"could not check the page at {view} px: {type(exc).__name__}: {exc}"]
+    finally:
+        page.close()
+    return problems
 
 
 def weigh(html_dir: Path, base: str, rel: str, urls: list[str]) -> dict:
@@ -468,28 +707,44 @@ def test_every_page_renders_offline(html_dir, server):
 
     pages = html_pages(html_dir)
     assert "index.html" in pages, f"no index.html in {html_dir}"
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    for old in SCREENSHOTS.glob("*.png"):
-        old.unlink()
-    failures, records = [], []
+    others = [view for view in VIEWPORTS if view != "1280"]
+    for folder in [SCREENSHOTS] + [SCREENSHOTS / view for view in others]:
+        folder.mkdir(parents=True, exist_ok=True)
+        for old in folder.glob("*.png"):
+            old.unlink()
+    failures, records, texts = [], [], []
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=chromium_executable(), headless=True,
                                      args=CHROMIUM_FLAGS)
         try:
-            context = browser.new_context(viewport={"width": 1280, "height": 900},
-                                          service_workers="block")
+            context = browser.new_context(viewport=VIEWPORTS["1280"], service_workers="block")
             context.set_default_timeout(60_000)
+            checked = []
             for rel in pages:
                 redirect = redirect_target(html_dir, rel)
                 if redirect and not (html_dir / rel).parent.joinpath(redirect).exists():
                     failures.append(f"{rel}: redirects to missing page {redirect}")
                     continue
-                problems, record = check_page(context, server, rel, redirect, html_dir)
+                problems, record = check_page(context, server, rel, redirect, html_dir, texts)
                 failures += [f"{rel}: {problem}" for problem in problems]
                 records.append(record)
+                if not redirect:
+                    checked.append(rel)
             context.close()
+            for view in others:
+                context = browser.new_context(viewport=VIEWPORTS[view], service_workers="block")
+                context.set_default_timeout(60_000)
+                for rel in checked:
+                    failures += [f"{rel}: {problem}"
+                                 for problem in check_layout(context, server, rel, view,
+                                                             html_dir, texts)]
+                context.close()
         finally:
             browser.close()
+    if texts:
+        px, rel, fig, view = min(texts)
+        print(f"smallest figure text on screen: {px:.1f} px ({rel}, {fig}, at {view} px); "
+              f"{len(texts)} figure views measured")
     table = weight_table(records, site_weight(html_dir))
     WEIGHTS.parent.mkdir(parents=True, exist_ok=True)
     WEIGHTS.write_text(table)
@@ -507,3 +762,136 @@ def test_site_weight(html_dir):
     assert site["total"] < SITE_MAX, (
         f"the built site weighs {site['total'] / 1e6:.1f} MB, over {SITE_MAX / 1e6:.0f} MB "
         f"({parts})")
+
+
+CHAPTER_LIST = """
+() => {
+  // the links of the primary sidebar to the chapters, and whether a reader sees them
+  const links = Array.from(document.querySelectorAll(
+      '#pst-primary-sidebar-modal a.reference, #pst-primary-sidebar a.reference'))
+    .filter(a => /^(\\.\\/)?\\d\\d_[^/]*\\.html/.test(a.getAttribute('href') || ''));
+  const seen = links.filter(a => {
+    const b = a.getBoundingClientRect();
+    return a.checkVisibility({checkOpacity: true, checkVisibilityCSS: true}) && b.width > 0
+      && b.right > 0 && b.left < innerWidth && b.bottom > 0 && b.top < innerHeight;
+  });
+  return {links: links.length, seen: seen.length};
+}
+"""
+
+PAGE_TOC = """
+() => {
+  const links = Array.from(document.querySelectorAll(
+      '#pst-secondary-sidebar-modal a.nav-link, #pst-secondary-sidebar a.nav-link'));
+  return links.filter(a => {
+    const b = a.getBoundingClientRect();
+    return a.checkVisibility({checkOpacity: true, checkVisibilityCSS: true}) && b.width > 0
+      && b.right > 0 && b.left < innerWidth;
+  }).length;
+}
+"""
+
+
+def _visible_toggle(page, kind: str):
+    toggles = page.locator(f".{kind}-toggle")
+    shown = [toggles.nth(i) for i in range(toggles.count()) if toggles.nth(i).is_visible()]
+    assert shown, f"no visible .{kind}-toggle on the page"
+    return shown[0]
+
+
+def test_sidebar_toggles_reach_the_chapter_list(html_dir, server):
+    """At 768 px the sidebar toggle opens the chapter list (and the secondary toggle the
+    page's contents); at 1280 px it collapses the sidebar and opens it again."""
+    from playwright.sync_api import sync_playwright
+
+    chapters = [rel for rel in html_pages(html_dir) if CHAPTER.match(rel)]
+    chapter, others = chapters[0], len(chapters) - 1  # the page's own link is "#"
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=chromium_executable(), headless=True,
+                                     args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport=VIEWPORTS["768"])
+            errors = []
+            page.on("pageerror", lambda exc: errors.append(str(exc)))
+            page.goto(f"{server}/{chapter}", wait_until="load")
+            before = page.evaluate(CHAPTER_LIST)
+            assert before["links"] >= others and before["seen"] == 0, before
+            _visible_toggle(page, "primary").click()
+            page.wait_for_timeout(600)  # the dialog's transition
+            after = page.evaluate(CHAPTER_LIST)
+            assert after["seen"] >= others, (
+                f"at 768 px the sidebar toggle does not show the chapter list: {after}")
+            page.keyboard.press("Escape")
+            page.wait_for_timeout(600)
+            assert page.evaluate(CHAPTER_LIST)["seen"] == 0, "Escape does not close the list"
+            assert page.evaluate(PAGE_TOC) == 0
+            _visible_toggle(page, "secondary").click()
+            page.wait_for_timeout(600)
+            assert page.evaluate(PAGE_TOC) > 0, (
+                "at 768 px the secondary toggle does not show the page's contents")
+            page.close()
+
+            page = browser.new_page(viewport=VIEWPORTS["1280"])
+            page.on("pageerror", lambda exc: errors.append(str(exc)))
+            page.goto(f"{server}/{chapter}", wait_until="load")
+            assert page.evaluate(CHAPTER_LIST)["seen"] >= others
+            toggle = _visible_toggle(page, "primary")
+            toggle.click()
+            page.wait_for_timeout(800)
+            assert page.evaluate(CHAPTER_LIST)["seen"] == 0, (
+                "at 1280 px the sidebar toggle does not collapse the sidebar")
+            toggle.click()
+            page.wait_for_timeout(800)
+            assert page.evaluate(CHAPTER_LIST)["seen"] >= others, (
+                "at 1280 px a second click does not bring the sidebar back")
+            page.close()
+            assert not errors, errors
+        finally:
+            browser.close()
+
+
+SNIPPETS = """
+async () => {
+  const start = Date.now();
+  const status = () => (document.querySelector('#search-results .search-summary, '
+                                               + '#search-results p') || {}).textContent || '';
+  while (!/finished|did not match/i.test(status()) && Date.now() - start < 30000)
+    await new Promise(r => setTimeout(r, 100));
+  const items = () => Array.from(document.querySelectorAll('#search-results li'));
+  // each summary is fetched on its own: wait until every result without a description
+  // has its snippet (or 15 s)
+  while (Date.now() - start < 45000 &&
+         items().some(li => !li.querySelector('span') && !li.querySelector('p.context')))
+    await new Promise(r => setTimeout(r, 100));
+  return {status: status(), results: items().length,
+          snippets: Array.from(document.querySelectorAll('#search-results p.context'))
+                         .map(p => p.textContent)};
+}
+"""
+
+
+def test_search_snippets_show_no_tex(html_dir, server):
+    """The search results' snippets (Sphinx builds them from each page's text, where math
+    is still TeX) show math as plain text: no ``\\(u_1 = 1\\)``, but ``u₁ = 1``."""
+    from playwright.sync_api import sync_playwright
+
+    failures, converted = [], 0
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=chromium_executable(), headless=True,
+                                     args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport=VIEWPORTS["1280"])
+            for query in SEARCH_QUERIES:
+                page.goto(f"{server}/search.html?q={query}", wait_until="load")
+                found = page.evaluate(SNIPPETS)
+                if not found["snippets"]:
+                    failures.append(f"query {query!r}: no snippets ({found['status']!r})")
+                for text in found["snippets"]:
+                    if (m := TEX_LEFT.search(text)):
+                        failures.append(f"query {query!r}: raw TeX in a snippet: "
+                                        f"{text[max(0, m.start() - 40):m.end() + 40]!r}")
+                    converted += bool(re.search(r"[α-ωΑ-Ω₀-₉⁰-⁹]", text))
+        finally:
+            browser.close()
+    assert not failures, "\n".join(failures)
+    assert converted, "no snippet shows any math at all: the test's queries miss it"

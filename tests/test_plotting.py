@@ -246,7 +246,7 @@ def _luminance(color) -> float:
 
 # ------------------------------------------------- the figures of chapters 05-07 (issue 10)
 #
-# Each figure is laid out for the book's 7.7 in column with text of 9 pt or more; labels and
+# Each figure is laid out for the book's 7.0 in column with text of 9 pt or more; labels and
 # tick labels must not overlap, and lines must stay visible on white.
 
 from matplotlib.lines import Line2D  # noqa: E402
@@ -254,7 +254,7 @@ from matplotlib.text import Text  # noqa: E402
 
 from geogait.plotting import fields  # noqa: E402
 
-COLUMN_IN, SMALLEST_PT = 7.7, 9.0
+COLUMN_IN, SMALLEST_PT = plotting.MAX_WIDTH_IN, plotting.MIN_FONT_PT
 
 
 def _laid_out(fig):
@@ -308,7 +308,7 @@ def fourbar_subgait():
 def _fig2b(trot, sg):
     s = sg.stance
     A1, A2, al = plotting.shape_grid(s.limits(), 9)
-    fig, axes = plt.subplots(2, 2, figsize=(7.4, 7.2), layout="constrained")
+    fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.2), layout="constrained")
     path = sg.curve(np.linspace(sg.s0, sg.spi, 50))
     shape_space.draw_connection_fields(axes.flat[:3], A1, A2, s.connection(al), path=path,
                                        legend_ax=axes.flat[3])
@@ -316,7 +316,7 @@ def _fig2b(trot, sg):
 
 
 def _fig2e(trot, sg):
-    fig, (ax, axt) = plt.subplots(1, 2, figsize=(7.5, 3.9), width_ratios=[1, 1.15],
+    fig, (ax, axt) = plt.subplots(1, 2, figsize=(7.0, 3.9), width_ratios=[1, 1.15],
                                   layout="constrained")
     shape_space.draw_F_contours(ax, sg.stance, n=21, colors="0.75")
     shape_space.annotate_subgait(ax, sg, legend=True, level=True)
@@ -326,7 +326,7 @@ def _fig2e(trot, sg):
 
 
 def _fig2f(trot, sg):
-    fig, axes = plt.subplots(2, 2, figsize=(7.5, 6.9), layout="constrained")
+    fig, axes = plt.subplots(2, 2, figsize=(7.0, 6.9), layout="constrained")
     shape_space.draw_panels(axes.flat[:3], sg.stance, n=12, path=sg.curve(np.linspace(
         sg.s0, sg.spi, 50)), mark="\u2212", legend_ax=axes.flat[3])
     return fig
@@ -341,7 +341,7 @@ def _fig4cd(trot, sg):
 def _fig4e(trot, sg):
     tau = np.linspace(0, np.pi, 21)
     dza, _, dz, _, _ = trot.two_beat_panel(tau)
-    fig, axs = plt.subplots(2, 2, figsize=(7.5, 7.2), layout="constrained")
+    fig, axs = plt.subplots(2, 2, figsize=(7.0, 7.2), layout="constrained")
     shape_space.draw_two_beat_ribbons(axs.flat[:3], trot, tau, dz, dza, legend_ax=axs.flat[3])
     return fig
 
@@ -349,19 +349,19 @@ def _fig4e(trot, sg):
 def _fig4f(trot, sg):
     tau = np.linspace(0, np.pi, 21)
     dza, dzb, dz, _, _ = trot.two_beat_panel(tau)
-    fig, axs = plt.subplots(3, 1, figsize=(7.5, 7.0), sharex=True, layout="constrained")
+    fig, axs = plt.subplots(3, 1, figsize=(7.0, 7.0), sharex=True, layout="constrained")
     phase.draw_two_beat_phase(axs, tau, dza, dzb, dz)
     return fig
 
 
 def _fig4b_pose(trot, sg):
-    fig, axs = plt.subplots(3, 1, figsize=(7.5, 5.4), sharex=True, layout="constrained")
+    fig, axs = plt.subplots(3, 1, figsize=(7.0, 5.4), sharex=True, layout="constrained")
     phase.draw_pose_vs_cycles(axs, trot.trajectory(2, 20), trot.pairs)
     return fig
 
 
 def _fig3(trot, sg):
-    fig, (a, b) = plt.subplots(1, 2, figsize=(7.5, 3.8), layout="constrained")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7.0, 3.8), layout="constrained")
     robot.draw_module_anatomy(a, gg.rigid_quadruped(), [0.5, -0.4, 0.3, -0.2])
     robot.draw_swing_ranges(b, gg.rigid_quadruped())
     return fig
@@ -625,7 +625,7 @@ def test_a_field_of_one_sign_is_coloured_over_its_own_range():
     """The forward trot's y over the slides is positive everywhere (about 1.42 to 1.74): on a
     map centred on zero it would be one flat red."""
     f = gg.control.sliding_field("trot", u1=(1.0, 1.0), grid=9)
-    out = fields.field_panels(Figure(figsize=(7.7, 3)).subplots(1, 3), f)
+    out = fields.field_panels(Figure(figsize=(7.0, 3)).subplots(1, 3), f)
     y = f.z[..., 1]
     assert y.min() > 1.0
     assert out[1]["mesh"].get_clim() == pytest.approx((y.min(), y.max()))

@@ -35,6 +35,7 @@ __all__ = [
     "inset_grid",
     "two_over_one",
     "legibility",
+    "smallest_text_pt",
     "COMPONENTS",
     "UNITS",
     "STANCE_COLOR",
@@ -49,8 +50,9 @@ SWING_COLOR = "tab:blue"
 COMPONENTS = ("x", "y", r"\theta")
 #: their units
 UNITS = ("length units", "length units", "rad")
-#: the widest a book figure may be (inches): the theme's ~770 px column at 100 dpi
-MAX_WIDTH_IN = 7.7
+#: the widest a book figure may be (inches): the theme's 672 px text column (at 1280 px)
+#: at the book's 96 dpi, so that a figure is shown pixel for pixel and 9 pt text is 12 px
+MAX_WIDTH_IN = 7.0
 #: the smallest text (points) a book figure may carry at that width
 MIN_FONT_PT = 9.0
 
@@ -60,14 +62,14 @@ def save_figure(fig, out_dir, name: str, formats=("png", "svg"), dpi: int = 150)
 
     Returns the list of written paths.  ``name`` follows the paper panel, e.g.
     ``"fig4b_trot_trajectory"``.  A PNG carries two text chunks, ``geogait:dpi`` and
-    ``geogait:min_font_pt`` (the smallest text, :func:`legibility`): with the width it is
-    shown at, they give the height of that text on the reader's screen (the book's
-    browser test checks it).
+    ``geogait:min_font_pt`` (the smallest text, sub- and superscripts included,
+    :func:`smallest_text_pt`): with the width it is shown at, they give the size of that
+    text on the reader's screen (the book's browser test checks it).
     """
     folder = Path(out_dir) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
-    small = legibility(fig)["min_font_pt"]
-    meta = {"png": {"geogait:dpi": f"{dpi:g}", "geogait:min_font_pt": f"{small:g}"}}
+    small = smallest_text_pt(fig)
+    meta = {"png": {"geogait:dpi": f"{dpi:g}", "geogait:min_font_pt": f"{small:.3g}"}}
     paths = []
     for fmt in formats:
         paths.append(atomic_write(folder / f"{name}.{fmt}", lambda fh, fmt=fmt: fig.savefig(
@@ -207,6 +209,40 @@ def two_over_one(fig, height_ratios=(1.25, 1.0)):
     """
     gs = fig.add_gridspec(2, 2, height_ratios=height_ratios)
     return (fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])), fig.add_subplot(gs[1, :])
+
+
+def smallest_text_pt(fig) -> float:
+    """The smallest text ``fig`` draws, in points, sub- and superscripts included.
+
+    Each visible, non-empty text counts with its font size; a text with mathtext
+    (``$...$``) with the smallest glyph matplotlib's mathtext lays out for it, so a
+    subscript counts at 0.7 of its label's size (``mathtext.SHRINK_FACTOR``), a
+    subscript's subscript at 0.49.
+
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> _ = ax.set_xlabel("$u_1^{13}$", fontsize=10)
+    >>> _ = ax.tick_params(labelsize=12)
+    >>> round(smallest_text_pt(ax.figure), 2)
+    7.0
+    """
+    from matplotlib.cbook import is_math_text
+    from matplotlib.mathtext import MathTextParser
+    from matplotlib.text import Text
+
+    fig.draw_without_rendering()
+    parser, sizes = MathTextParser("path"), []
+    for t in fig.findobj(Text):
+        text = t.get_text()
+        if not (t.get_visible() and text.strip() and t.figure is not None
+                and (t.axes is None or t.axes.get_visible())):
+            continue
+        size = t.get_fontsize()
+        if is_math_text(text) and not t.get_usetex():
+            glyphs = parser.parse(text, dpi=72, prop=t.get_fontproperties()).glyphs
+            size = min((g[1] for g in glyphs), default=size)
+        sizes.append(float(size))
+    return min(sizes, default=float("inf"))
 
 
 def legibility(fig) -> dict:

@@ -30,11 +30,10 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.text import Text
 
 from .._io import atomic_paths
 from ..errors import InputRangeError, ShapeInputError
-from . import STANCE_COLOR, SWING_COLOR
+from . import STANCE_COLOR, SWING_COLOR, smallest_text_pt
 from .geometry import body_outline, stance_paths, world_geometry
 
 __all__ = [
@@ -411,6 +410,7 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
             fig.canvas.draw()
             world.fit(fig)
         fig.set_layout_engine("none")  # frozen: the frames do not jitter
+        small = smallest_text_pt(fig)  # before the blitting background is taken
         canvas = fig.canvas
         if canvas.get_width_height() != (w, h):  # rounding of inches * dpi
             raise InputRangeError(f"size {w} x {h} is not a whole number of pixels at dpi "
@@ -441,8 +441,6 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
                     print(f"  frame {n} of {len(idx)}", flush=True)
                 yield rgba
 
-        small = min(t.get_fontsize() for t in fig.findobj(Text)
-                    if t.get_visible() and t.get_text().strip())
         meta = {"geogait_version": __version__, "kind": "geogait animation", **params,
                 "min_font_pt": float(small)}  # the book's browser test reads it off the poster
         path.parent.mkdir(parents=True, exist_ok=True)

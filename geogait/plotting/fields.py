@@ -2,7 +2,7 @@
 
 Every drawing function draws onto the ``Axes`` it is given and returns what it drew;
 the ``*_figure`` functions lay out a chapter's multi-panel figure (sized for the book's
-7.7 in column, text at 9 pt or more) from those drawings and return the ``Figure``.
+7.0 in column, text at 9 pt or more) from those drawings and return the ``Figure``.
 Inputs are plain arrays (a :class:`geogait.control.Field`'s ``a``, ``b`` and ``z``), so
 nothing here computes locomotion; the body paths of Fig. 6b and 6f are in
 :mod:`geogait.plotting.world`.
@@ -49,8 +49,8 @@ SUBSPACE_LABELS = {
 }
 #: one dark colour per circle of gains (a = 0.1, 0.4, 0.7), distinct on white
 RADIUS_COLORS = ("tab:blue", "tab:orange", "tab:purple")
-#: the book's text column, in inches at 100 dpi-equivalent display
-COLUMN_WIDTH = 7.7
+#: the book's text column, in inches (672 px at the book's 96 dpi)
+COLUMN_WIDTH = 7.0
 #: smallest text drawn, in points
 SMALL = 9
 

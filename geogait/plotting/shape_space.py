@@ -623,7 +623,7 @@ def variant_key(ax, reference_label="fiducial path"):
 
 
 def variant_paths_figure(variants, colors, label, reference, *, n=101, ncols=3, limits=None,
-                         width=7.7):
+                         width=7.0):
     """Fig. 5, top: :func:`draw_variant_paths` on a grid of ``ncols`` columns, the marker key
     (:func:`variant_key`) in the first free cell or under the grid.  Returns the Figure.
     """

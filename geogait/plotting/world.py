@@ -240,7 +240,7 @@ def displacement_arrows(ax, zs, colors, labels=None, *, heading=True, heading_le
 
 
 def variant_motion_figure(trajectories, zs, colors, labels, *, robots=False, heading=True,
-                          arrow_labels=None, width=7.7, height=4.6):
+                          arrow_labels=None, width=7.0, height=4.6):
     """Fig. 5, bottom: body paths of the variants (:func:`variant_paths`, legend) beside their
     per-cycle displacements (:func:`displacement_arrows`).  Returns the Figure.
     """
@@ -322,7 +322,7 @@ def forward_progress(ax, trajectory, labels, *, colors=SEGMENT_COLORS):
     return arts
 
 
-def speed_run_figure(trajectory, labels, *, width=7.7, height=5.0):
+def speed_run_figure(trajectory, labels, *, width=7.0, height=5.0):
     """Fig. 6b: the speed-control run in the world (:func:`speed_run`) beside its forward
     progress per cycle (:func:`forward_progress`).  Returns the Figure.
     """
@@ -479,7 +479,7 @@ def cycle_end_paths(ax, paths, *, gait_starts=None, gait_labels=None, point=None
     return {"lines": lines, "labels": texts, "point": star}
 
 
-def composite_figure(trajectory, labels, zoom_from, *, robots_at=(), width=7.7, height=4.4):
+def composite_figure(trajectory, labels, zoom_from, *, robots_at=(), width=7.0, height=4.4):
     """Fig. 6f: a composite run (:func:`body_path`) beside an enlarged view of its segments
     from ``zoom_from`` on, with the robot drawn in grey at the samples ``robots_at``.
 
