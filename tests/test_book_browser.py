@@ -46,7 +46,10 @@ every page (:func:`layout_problems`):
 * figure text smaller than :data:`MIN_FIGURE_TEXT_PX` on the screen. A PNG figure is
   drawn at ``dpi`` pixels per inch with its smallest text ``min_font_pt`` points high
   (``save_figure`` writes both into the PNG, ``geogait:dpi`` and ``geogait:min_font_pt``;
-  an animation's poster carries them in its ``Description``). In the image that text is
+  an animation's poster carries them in its ``Description``; the smallest text is
+  ``geogait.plotting.smallest_text_pt``, which counts a mathtext sub- or superscript such
+  as the 13 of ``u_1^{13}`` at the size matplotlib draws it, 0.7 of its label's). In the
+  image that text is
   ``min_font_pt / 72 * dpi`` pixels (an em, the font size), and the browser scales the
   image by ``displayed width / natural width``; so the reader sees
   ``min_font_pt / 72 * dpi * displayed / natural`` CSS px. The font size, not the glyph

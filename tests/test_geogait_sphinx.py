@@ -178,3 +178,49 @@ def test_run_it_yourself_renders_download_links_under_myst_nb(tmp_path):
         assert (out / link.group(1)).is_file()
     text = " ".join(re.sub(r"<[^>]+>", "", html).split())
     assert "python -m geogait replay walk" in text and "python3 dev.py book" in text
+
+
+TABLES = """\
+Tables
+======
+
+**Speeds per gait**: forward speed per cycle.
+
+==== =====
+gait speed
+==== =====
+trot 1.73
+==== =====
+
+A paragraph that does not open with bold text.
+
+==== =====
+gait turn
+==== =====
+trot 0.00
+==== =====
+"""
+
+
+def test_chapter_tables_are_captioned_and_numbered_and_the_static_files_ship(tmp_path):
+    """In a chapter page (``NN_name``) every table gets a caption (the bold-led paragraph
+    before it, else its section title) and so a number; every page loads geogait.js/css."""
+    from sphinx.cmd.build import build_main
+
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "conf.py").write_text("extensions = ['geogait_sphinx']\nhtml_theme = 'basic'\n"
+                                 "numfig = True\n")
+    (src / "index.rst").write_text("Book\n====\n\n.. toctree::\n   :numbered:\n\n   01_tables\n")
+    (src / "01_tables.rst").write_text(TABLES)
+    out = tmp_path / "html"
+    assert build_main(["-q", "-W", "-b", "html", str(src), str(out)]) == 0
+    html = (out / "01_tables.html").read_text()
+    captions = [" ".join(re.sub(r"<[^>]+>|\u00b6", " ", c).split())
+                for c in re.findall(r"<caption>(.*?)</caption>", html, re.S)]
+    assert captions == ["Table 1.1 Speeds per gait : forward speed per cycle.",
+                        "Table 1.2 Tables"], captions
+    assert html.count("Speeds per gait") == 1  # the lead moved into the caption
+    for name in ("geogait.js", "geogait.css"):
+        assert (out / "_static" / name).is_file() and f"_static/{name}" in html
+    assert "primary-toggle" in (out / "_static" / "geogait.js").read_text()

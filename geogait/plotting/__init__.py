@@ -53,8 +53,9 @@ UNITS = ("length units", "length units", "rad")
 #: the widest a book figure may be (inches): the theme's 672 px text column (at 1280 px)
 #: at the book's 96 dpi, so that a figure is shown pixel for pixel and 9 pt text is 12 px
 MAX_WIDTH_IN = 7.0
-#: the smallest text (points) a book figure may carry at that width
-MIN_FONT_PT = 9.0
+#: the smallest text (points) a book figure may carry at that width: 13 px on screen, and
+#: a mathtext sub- or superscript of it (0.7 of its size) 7 pt, 9.3 px
+MIN_FONT_PT = 10.0
 
 
 def save_figure(fig, out_dir, name: str, formats=("png", "svg"), dpi: int = 150) -> list:
@@ -147,7 +148,7 @@ def diverging_heatmap(ax, x, y, z, *, vlim=None, cmap="RdBu_r", zero_tol=1e-9, c
                              linestyles=zero_ls)
     else:
         ax.text(0.5, 0.5, f"zero everywhere\n(max |value| = {peak:.1e})", transform=ax.transAxes,
-                ha="center", va="center", fontsize=9,
+                ha="center", va="center", fontsize=MIN_FONT_PT,
                 bbox=dict(boxstyle="round", fc="white", alpha=0.8))
     cbar = ax.figure.colorbar(mesh, ax=ax, shrink=0.8, label=label) if colorbar else None
     return {"mesh": mesh, "contour": contour, "colorbar": cbar}

@@ -78,6 +78,6 @@ def input_curves(axes, u, curves, *, readings=None, reading_label="published rea
             handles, labels = handles + marks[:1], labels + [reading_label]
         fig = axes[0].figure
         loc = "outside lower center" if fig.get_layout_engine() is not None else "lower center"
-        leg = fig.legend(handles, labels, loc=loc, ncols=len(labels), fontsize=9,
+        leg = fig.legend(handles, labels, loc=loc, ncols=len(labels), fontsize=10,
                          frameon=False)
     return {"lines": lines, "readings": marks, "legend": leg}

@@ -51,8 +51,8 @@ SUBSPACE_LABELS = {
 RADIUS_COLORS = ("tab:blue", "tab:orange", "tab:purple")
 #: the book's text column, in inches (672 px at the book's 96 dpi)
 COLUMN_WIDTH = 7.0
-#: smallest text drawn, in points
-SMALL = 9
+#: smallest text drawn, in points (its sub- and superscripts: 7 pt, 9.3 px on screen)
+SMALL = 10
 
 
 def field_panels(axes, field, *, vlims=(None, None, None), zero_tol=1e-9, ylabel_all=False,

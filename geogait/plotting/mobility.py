@@ -100,5 +100,5 @@ def claim_scatter(ax, doc, gait: str = "trot"):
     ax.set_yscale("log", base=2)
     ax.set_xlabel("limb-length ratio $L_3 / L_1$")
     ax.set_ylabel(r"needed $t_0 / t_\pi$ (S13)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=10)
     return arts

@@ -96,7 +96,7 @@ def schedule_errors(ax, rows, *, target: float = 1e-4, default=(17, 3, "float32"
     ns = sorted({r["resolution"] for r in rows})
     ax.set_xticks(ns, [str(n) for n in ns])
     ax.minorticks_off()
-    ax.legend(fontsize=9)
+    ax.legend(fontsize=10)
     ax.grid(True, which="major", alpha=0.3)
     return arts
 
@@ -175,14 +175,14 @@ def solution_family(ax_u, ax_e, s, u, *, chosen: int | None = None):
     ax_u.axvline(s[i], color="k", lw=0.8, ls="--")
     ax_u.set_ylim(-1.05, 1.05)
     ax_u.set_ylabel("input")
-    ax_u.legend(ncol=4, fontsize=9, loc="lower center")
+    ax_u.legend(ncol=4, fontsize=10, loc="lower center")
     e = (u * u).sum(1)
     arts += ax_e.plot(s, e, color="k", lw=1.8)
     arts += ax_e.plot(s[i], e[i], "o", color="tab:red", ms=8, label="least effort (the design)")
     ax_e.axvline(s[i], color="k", lw=0.8, ls="--")
     ax_e.set_xlabel("arc length along the family (input units)")
     ax_e.set_ylabel(r"effort $|u|^2$")
-    ax_e.legend(fontsize=9)
+    ax_e.legend(fontsize=10)
     return arts
 
 
@@ -201,7 +201,7 @@ def inverse_accuracy(ax_res, ax_eff, residuals, effort, effort_given, *, tol: fl
     ax_res.axvline(tol, color="k", ls="--", lw=1, label=f"required {tol:g}")
     ax_res.set_xlabel(r"residual max $|z(u) - z^*|$")
     ax_res.set_ylabel("targets")
-    ax_res.legend(fontsize=9)
+    ax_res.legend(fontsize=10)
     e, g = np.asarray(effort, float), np.asarray(effort_given, float)
     top = max(e.max(), g.max()) * 1.05
     ax_eff.plot([0, top], [0, top], ":", color="0.4", lw=1)
@@ -215,7 +215,7 @@ def inverse_accuracy(ax_res, ax_eff, residuals, effort, effort_given, *, tol: fl
     ax_eff.set_aspect("equal")
     ax_eff.set_xlabel(r"effort of the given inputs $|u_0|^2$")
     ax_eff.set_ylabel(r"effort of the design $|u|^2$")
-    ax_eff.legend(fontsize=9, loc="upper left")
+    ax_eff.legend(fontsize=10, loc="upper left")
     return hist, sc
 
 
@@ -259,7 +259,7 @@ def loop_paths(ax, runs, *, robots=()):
         arts += following_path(ax, run, color=LOOP_COLORS.get(name, "k"), robots=robots,
                                reference=k == 0,
                                label=f"{name} loop (max cross-track {ct:.2f})")
-    ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
+    ax.legend(fontsize=10, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
     return arts
 
 
@@ -278,7 +278,7 @@ def tracking_errors(ax_ct, ax_hd, runs):
                            label=f"{name} loop")
     for ax in (ax_ct, ax_hd):
         ax.axhline(0.0, color="0.5", lw=0.8)
-        ax.legend(fontsize=9)
+        ax.legend(fontsize=10)
         ax.grid(True, alpha=0.3)
     ax_ct.set_ylabel("cross-track error\n(length units)")
     ax_hd.set_ylabel("heading error (rad)")

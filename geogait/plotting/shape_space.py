@@ -649,5 +649,5 @@ def variant_paths_figure(variants, colors, label, reference, *, n=101, ncols=3, 
             ax.set_axis_off()
     else:
         fig.legend(handles=_variant_handles("fiducial path"), loc="outside lower center",
-                   ncols=5, fontsize=9, frameon=False)
+                   ncols=5, fontsize=10, frameon=False)
     return fig

@@ -229,7 +229,7 @@ def displacement_arrows(ax, zs, colors, labels=None, *, heading=True, heading_le
             xytext, ha = ((6 if right else -6, 2), "left" if right else "right") if steep else (
                 (0, 6), "center")
             arts.append(ax.annotate(labels[k], z[:2], textcoords="offset points", xytext=xytext,
-                                    ha=ha, va="bottom", fontsize=9, color=c))
+                                    ha=ha, va="bottom", fontsize=10, color=c))
     ax.set_aspect("equal")
     ax.margins(0.2)
     ax.autoscale_view()
@@ -253,7 +253,7 @@ def variant_motion_figure(trajectories, zs, colors, labels, *, robots=False, hea
     ax_path.set_title("body paths")
     ax_z.set_title("displacement per cycle")
     ax_key.set_axis_off()
-    ax_key.legend(*ax_path.get_legend_handles_labels(), loc="center", fontsize=9,
+    ax_key.legend(*ax_path.get_legend_handles_labels(), loc="center", fontsize=10,
                   frameon=False)
     return fig
 
@@ -334,7 +334,7 @@ def speed_run_figure(trajectory, labels, *, width=7.0, height=5.0):
     forward_progress(ax_p, trajectory, labels)
     ax_w.set_title("body path")
     ax_p.set_title("forward progress")
-    ax_p.legend(loc="upper left", fontsize=9)
+    ax_p.legend(loc="upper left", fontsize=10)
     return fig
 
 
@@ -406,7 +406,7 @@ def body_path(ax, trajectory, *, labels=None, colors=SEGMENT_COLORS, arrow_len=0
         for s in range(nseg) if labelled is None else labelled:
             i = int(np.flatnonzero(seg == s)[0])
             texts.append(ax.annotate(str(labels[s]), pts[i], textcoords="offset points",
-                                     xytext=label_offset, fontsize=9, weight="bold", color="k",
+                                     xytext=label_offset, fontsize=10, weight="bold", color="k",
                                      bbox=dict(boxstyle="round,pad=0.15", fc="white",
                                                ec=col(s), lw=1.5, alpha=0.85), zorder=6))
             ax.plot(*pts[i], "o", color=col(s), ms=5, mec="k", mew=0.6, zorder=5)
@@ -465,7 +465,7 @@ def cycle_end_paths(ax, paths, *, gait_starts=None, gait_labels=None, point=None
         if k == 0 and gait_starts is not None and gait_labels is not None:
             for i, text in zip(gait_starts, gait_labels):
                 texts.append(ax.annotate(str(text), xy[i], textcoords="offset points",
-                                         xytext=(-16, 5), fontsize=9, color=st["color"],
+                                         xytext=(-16, 5), fontsize=10, color=st["color"],
                                          bbox=dict(boxstyle="round,pad=0.1", fc="white",
                                                    ec="none", alpha=0.8), zorder=8))
     star = None
@@ -475,7 +475,7 @@ def cycle_end_paths(ax, paths, *, gait_starts=None, gait_labels=None, point=None
     ax.set_aspect("equal")
     ax.set_xlabel("world $x$ (length units)")
     ax.set_ylabel("world $y$ (length units)")
-    ax.legend(loc="best", fontsize=9)
+    ax.legend(loc="best", fontsize=10)
     return {"lines": lines, "labels": texts, "point": star}
 
 
