@@ -246,7 +246,7 @@ def _luminance(color) -> float:
 
 # ------------------------------------------------- the figures of chapters 05-07 (issue 10)
 #
-# Each figure is laid out for the book's 7.0 in column with text of 9 pt or more; labels and
+# Each figure is laid out for the book's 7.0 in column with text of 10 pt or more; labels and
 # tick labels must not overlap, and lines must stay visible on white.
 
 from matplotlib.lines import Line2D  # noqa: E402

@@ -35,7 +35,7 @@ puts ``tools/`` on ``PYTHONPATH`` so Sphinx can import it. It
   to the wired one, which opens the sidebar dialog on a narrow screen and collapses the
   sidebar on a wide one); search result snippets show math as plain text, not raw TeX
   (Sphinx builds a snippet from the fetched page's text, where the math is still
-  ``\(u_1 = 1\)``: the script rewrites each math element with :data:`SCRIPT`'s
+  ``\\(u_1 = 1\\)``: the script rewrites each math element with :data:`SCRIPT`'s
   ``texToText`` first); long code and file names in table cells wrap, so a table (the
   recordings of "Run it yourself") fits the column instead of hiding its last column
   behind a scroll bar, and so does the general index;

@@ -147,7 +147,7 @@ def diverging_heatmap(ax, x, y, z, *, vlim=None, cmap="RdBu_r", zero_tol=1e-9, c
         contour = ax.contour(x, y, z, levels=[0.0], colors=zero_color, linewidths=zero_lw,
                              linestyles=zero_ls)
     else:
-        ax.text(0.5, 0.5, f"zero everywhere\n(max |value| = {peak:.1e})", transform=ax.transAxes,
+        ax.text(0.5, 0.5, f"zero everywhere\n(max |value| = {peak:.2g})", transform=ax.transAxes,
                 ha="center", va="center", fontsize=MIN_FONT_PT,
                 bbox=dict(boxstyle="round", fc="white", alpha=0.8))
     cbar = ax.figure.colorbar(mesh, ax=ax, shrink=0.8, label=label) if colorbar else None
@@ -161,7 +161,7 @@ def diagonals(ax, *, lim=1.0, color="0.4", lw=0.9):
             + ax.plot(t, -t, ":", color=color, lw=lw))
 
 
-def legend_panel(ax, handles, labels=None, *, title=None, fontsize=MIN_FONT_PT + 1, **kw):
+def legend_panel(ax, handles, labels=None, *, title=None, fontsize=MIN_FONT_PT, **kw):
     """Use ``ax`` (a spare cell of a panel grid) for a legend only; returns the Legend.
 
     ``handles`` are artists (proxy lines are fine); ``labels`` default to theirs.

@@ -2,7 +2,7 @@
 
 Every drawing function draws onto the ``Axes`` it is given and returns what it drew;
 the ``*_figure`` functions lay out a chapter's multi-panel figure (sized for the book's
-7.0 in column, text at 9 pt or more) from those drawings and return the ``Figure``.
+7.0 in column, text at 10 pt or more) from those drawings and return the ``Figure``.
 Inputs are plain arrays (a :class:`geogait.control.Field`'s ``a``, ``b`` and ``z``), so
 nothing here computes locomotion; the body paths of Fig. 6b and 6f are in
 :mod:`geogait.plotting.world`.
