@@ -162,8 +162,9 @@ class FigurePublisher:
     formats : sequence of str
         File formats; must contain ``"png"`` when gluing.
     dpi : int
-        Resolution of the raster formats: 120 dpi makes a 7.7 in figure 924 px wide, sharp in
-        the 770 px column; the SVG beside it is the full-resolution copy.
+        Resolution of the raster formats: 96 dpi makes a 7.0 in figure (``MAX_WIDTH_IN``)
+        672 px wide, the text column at a 1280 px screen, so that it is shown pixel for
+        pixel and a point of text is 4/3 px; the SVG beside it is the full-resolution copy.
     glue : bool
         Glue each figure with :func:`myst_nb.glue` (needs myst-nb, inside a notebook).
         ``False`` only saves and closes.
@@ -189,7 +190,7 @@ class FigurePublisher:
     (['00_demo'], False)
     """
 
-    def __init__(self, out_dir, prefix: str, formats=("png", "svg"), dpi: int = 120,
+    def __init__(self, out_dir, prefix: str, formats=("png", "svg"), dpi: int = 96,
                  glue: bool = True):
         self.out_dir = Path(out_dir)
         self.prefix = prefix
@@ -314,6 +315,9 @@ def run_it_yourself(recordings=(), *, folder: str = "../recordings", markdown: b
             f"for the viewer in your browser); a downloaded file opens with "
             f"`rerun {first}.rrd`. The JSON file beside each recording lists the parameters "
             "and the versions that wrote it.",
+            "",
+            "**The chapter's recordings**, each with the command that replays it and its "
+            "two files:",
             "",
             "| recording | replay | download | parameters and versions |",
             "|---|---|---|---|",
@@ -691,7 +695,7 @@ def critical_points_table(points) -> str:
     rows = []
     for c in points:
         a = wrap(np.asarray(c.alpha, float)) + 0.0
-        rows.append([f"({a[0]:.4f}, {a[1]:.4f})", f"{c.F:.6f}", c.kind,
+        rows.append([f"({a[0]:.4f}, {a[1]:.4f})", _fmt_num(c.F, ".6g", 1e-12), c.kind,
                      "yes" if c.in_window else "no"])
     return markdown_table([r"shape $(\alpha_1, \alpha_2)$ (rad)", "$F$", "kind",
                            "in the window"], rows)
@@ -786,7 +790,7 @@ def cross_check_table(rows) -> str:
 
     >>> row = dict(label=5, radius=-8.3678, fit=8.3678, sum_diff=0.0799, ode_diff=2.7e-13)
     >>> print(cross_check_table([row]).splitlines()[-1])
-    | 5 | -8.3678 | 8.3678 | 0.0e+00 | 7.99e-02 | 2.7e-13 |
+    | 5 | -8.3678 | 8.3678 | 0 | 7.99e-02 | 2.7e-13 |
     """
     header = ["gait", r"$r_\phi$ (paper eq. 16)", "fitted circle", "rel. difference",
               r"max $\lvert z_{product} - z_{sum}\rvert$", r"max $\lvert z_{fast} - z_{ODE}\rvert$"]
@@ -795,7 +799,7 @@ def cross_check_table(rows) -> str:
         turns = np.isfinite(w["radius"])
         rel = abs(abs(w["fit"]) - abs(w["radius"])) / abs(w["radius"]) if turns else None
         body.append([str(w["label"]), _radius(w["radius"], "+.4f"),
-                     f"{w['fit']:.4f}" if turns else "-", f"{rel:.1e}" if turns else "-",
+                     f"{w['fit']:.4f}" if turns else "-", f"{rel:.2g}" if turns else "-",
                      f"{w['sum_diff']:.2e}", f"{w['ode_diff']:.1e}"])
     return markdown_table(header, body)
 

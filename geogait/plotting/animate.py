@@ -33,7 +33,7 @@ from matplotlib.figure import Figure
 
 from geogait._io import atomic_paths
 from geogait.errors import InputRangeError, ShapeInputError
-from geogait.plotting import STANCE_COLOR, SWING_COLOR
+from geogait.plotting import STANCE_COLOR, SWING_COLOR, smallest_text_pt
 from geogait.output.geometry import body_outline, stance_paths, world_geometry
 
 __all__ = [
@@ -410,6 +410,7 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
             fig.canvas.draw()
             world.fit(fig)
         fig.set_layout_engine("none")  # frozen: the frames do not jitter
+        small = smallest_text_pt(fig)  # before the blitting background is taken
         canvas = fig.canvas
         if canvas.get_width_height() != (w, h):  # rounding of inches * dpi
             raise InputRangeError(f"size {w} x {h} is not a whole number of pixels at dpi "
@@ -440,7 +441,8 @@ def render_video(trajectory, path, stances=None, *, frames_per_cycle: int = 16,
                     print(f"  frame {n} of {len(idx)}", flush=True)
                 yield rgba
 
-        meta = {"geogait_version": __version__, "kind": "geogait animation", **params}
+        meta = {"geogait_version": __version__, "kind": "geogait animation", **params,
+                "min_font_pt": float(small)}  # the book's browser test reads it off the poster
         path.parent.mkdir(parents=True, exist_ok=True)
         poster = path.with_suffix(".png")
         with atomic_paths(path, poster) as (tmp_video, tmp_poster):
