@@ -41,7 +41,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 
 import geogait as gg  # noqa: E402
 from geogait.mechanics import se2  # noqa: E402
-from geogait.gaits.subgaits import SIGMA, T0, default_reference  # noqa: E402
+from geogait.gaits import SIGMA, T0, default_reference  # noqa: E402
 
 ROT_CW = np.array([[0.0, 1.0], [-1.0, 0.0]])  # grad F rotated clockwise by 90 degrees
 #: ``rtol = atol`` of the baseline and of the reference solves.

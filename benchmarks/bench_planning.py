@@ -6,14 +6,14 @@ in-process baseline and reported as a ratio:
 
 * **schedule lookup** (vectorised, per query) vs the exact fast evaluator
   :func:`geogait.cycle_displacement` on the same queries;
-* **inverse design** (:func:`geogait.design.planning.inverse`, median per target, exact to 1e-10 on
+* **inverse design** (:func:`geogait.design.inverse.design_gait`, median per target, exact to 1e-10 on
   the fast evaluator) vs ``scipy.optimize.least_squares`` from a fixed start
   ``u = (0.5, 0.5, 0, 0)`` on the exact evaluator (one ``cycle_displacement`` call per
   residual, finite-difference Jacobian, no schedule, no effort rule);
 * **planning** (one receding-horizon cycle of the closed-loop figure-eight against the
   schedule, median per cycle) vs the same planner with the baseline inverse design;
-* **201 x 201 scaling field**, warm: :func:`geogait.design.schedule.separable_field` (2 x 201 subgait
-  evaluations and one group product per point) and :func:`geogait.gaits.control.scaling_field`
+* **201 x 201 scaling field**, warm: :func:`geogait.gaits.fields.separable_field` (2 x 201 subgait
+  evaluations and one group product per point) and :func:`geogait.gaits.fields.scaling_field`
   (which calls it) vs both subgaits evaluated at every grid point
   (:func:`geogait.cycle_displacement` on the grid, what ``scaling_field`` did before).
 
@@ -51,9 +51,10 @@ import numpy as np  # noqa: E402
 from scipy.optimize import least_squares  # noqa: E402
 
 import geogait as gg  # noqa: E402
-from geogait.design import planning as pl  # noqa: E402
+import geogait.design as pl  # noqa: E402
 from geogait.mechanics import se2  # noqa: E402
-from geogait.design.schedule import Schedule, separable_field  # noqa: E402
+from geogait.design.schedule import Schedule  # noqa: E402
+from geogait.gaits.fields import separable_field  # noqa: E402
 
 
 #: Each target (and each planning cycle) is timed this many times; the least time counts.
@@ -134,10 +135,10 @@ def inverse_speed(n_targets, n_base, seed):
     rng = np.random.default_rng(seed)
     U = rng.uniform(-1, 1, size=(n_targets, 4))
     Z = exact(U)
-    pl.inverse(Z[0])  # warm: default schedule, model and seed tree
+    pl.design_gait(Z[0])  # warm: default schedule, model and seed tree
     wall, cpu, res, excess = [], [], [], []
     for k, (u, z) in enumerate(zip(U, Z)):
-        w, c, d = best_of(lambda: pl.inverse(z), REPEAT)
+        w, c, d = best_of(lambda: pl.design_gait(z), REPEAT)
         wall.append(w)
         cpu.append(c)
         res.append(float(np.abs(wrapped(exact(d.u) - z)).max()))  # on the library evaluator
@@ -185,7 +186,7 @@ def planning_speed(n_base_cycles):
         return wall, cpu
 
     def ours(g, r, prev):
-        return pl._plan_cycle(g, r, "trot", "schedule", sched, prev).u
+        return pl.plan_cycle(g, r, "trot", "schedule", sched, prev).u
 
     def base(g, r, prev):
         return baseline_inverse(se2.relative(g, r))[0]

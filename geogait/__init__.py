@@ -37,7 +37,7 @@ from .errors import (
     UnknownNameError,
     UnreachableError,
 )
-from .gaits.subgaits import (
+from .gaits import (
     GAIT_PAIRS,
     Subgait,
     Trajectory,

@@ -99,7 +99,7 @@ class UnreachableError(GeogaitError, ValueError):
     nearest : array, shape (3,)
         The nearest reachable displacement ``(x, y, theta)``.
     distance : float
-        Its distance from the target (the metric of :func:`geogait.design.planning.nearest_reachable`).
+        Its distance from the target (the metric of :func:`geogait.design.inverse.nearest_reachable`).
     u : array, shape (4,)
         The inputs ``(u1_a, u1_b, u2_a, u2_b)`` that reach ``nearest``.
     """

@@ -152,7 +152,7 @@ def test_field_npz_has_arrays_and_metadata(capsys, tmp_path):
         np.testing.assert_allclose(d["z"], f.z, atol=1e-15)
     assert meta["geogait_version"] == gg.__version__
     assert meta["subspace"] == "sliding" and meta["fixed"] == [-1.0, 1.0] and meta["grid"] == 4
-    assert meta["sigma"] == gg.gaits.subgaits.SIGMA
+    assert meta["sigma"] == gg.gaits.SIGMA
 
 
 def test_field_rejects_the_wrong_fixed_input(capsys, tmp_path):
@@ -459,7 +459,7 @@ def test_grid_beyond_the_limit_is_refused_up_front_with_the_limit(capsys, tmp_pa
 def test_trajectory_beyond_the_sample_limit_is_refused_up_front(capsys, monkeypatch):
     refuse_work(monkeypatch)
     code, _, err = run(capsys, "trajectory", "--cycles", "1000000000")
-    assert code == 2 and one_line_error(err) and str(gg.gaits.subgaits.MAX_SAMPLES) in err
+    assert code == 2 and one_line_error(err) and str(gg.gaits.trajectory.MAX_SAMPLES) in err
     code, _, err = run(capsys, "trajectory", "--labels", "1-1000000000")
     assert code == 2 and one_line_error(err) and str(common.MAX_LABELS) in err
 

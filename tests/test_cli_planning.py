@@ -145,7 +145,7 @@ def test_inverse_human_output_names_the_subgaits(capsys):
 def test_unreachable_target_names_the_nearest_point_and_clip_returns_it(capsys):
     target = [0.0, 3.0, 0.0]
     with pytest.raises(gg.UnreachableError) as e:
-        planning.inverse(target)
+        planning.design_gait(target)
     code, _, err = run(capsys, "inverse", "--to", *target)
     assert one_line_error(code, err) and "not reachable" in err and "nearest" in err
     code, out, _ = run(capsys, "inverse", "--to", *target, "--clip", "--json")

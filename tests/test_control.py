@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait.gaits import control
+from geogait import gaits as control
 from geogait.mechanics import se2
 
 
@@ -383,7 +383,7 @@ def test_cli_with_a_bad_gaits_file_exits_2_with_one_line_and_does_not_hang(
         capsys, tmp_path, monkeypatch, case, argv):
     data = BAD_GAIT_FILES[case]
     (tmp_path / "gaits.json").write_bytes(data if isinstance(data, bytes) else data.encode())
-    monkeypatch.setattr(control, "DATA_DIR", tmp_path)
+    monkeypatch.setattr(control.labelled, "DATA_DIR", tmp_path)
     code = gg.cli.main.main(argv)
     out = capsys.readouterr()
     assert code == 2 and out.out == ""
@@ -400,7 +400,7 @@ def test_fields_gains_and_records_refuse_work_beyond_their_stated_limits():
     with pytest.raises(gg.InputRangeError, match=str(control.MAX_DIRECTIONS)):
         control.direction_gains(0.5, n=control.MAX_DIRECTIONS + 1)
     with pytest.raises(gg.InputRangeError, match="limit"):
-        control.labelled_run([4], n_per_cycle=gg.gaits.subgaits.MAX_SAMPLES)
+        control.labelled_run([4], n_per_cycle=gg.gaits.trajectory.MAX_SAMPLES)
 
 
 @pytest.mark.parametrize("call", [
@@ -451,7 +451,7 @@ def test_fast_scaling_field_equals_the_per_point_evaluator_to_1e_12(gait, u2):
     pairs = gg.GAIT_PAIRS[gait]
     quad = gg.rigid_quadruped()
     stances = [quad.stance(*p) for p in pairs]
-    refs = gg.gaits.subgaits.default_reference(gait, stances)
+    refs = gg.gaits.default_reference(gait, stances)
     za, zb = (gg.subgait_displacement(st, a, u1, v) for st, a, u1, v in
               zip(stances, refs, (A, B), u2))
     z = gg.cycle_displacement(gait, A, B, *u2)
@@ -528,14 +528,14 @@ def test_each_bad_argument_of_control_gets_its_named_error_and_message(k):
 
 
 def test_limits_of_fields_and_gains_are_inclusive(monkeypatch):
-    monkeypatch.setattr(control, "MAX_GRID", 4)
+    monkeypatch.setattr(control.fields, "MAX_GRID", 4)
     assert control.scaling_field(grid=4).z.shape == (4, 4, 3)
     assert control.scaling_field(grid=[-1.0, 0.0, 0.5, 1.0]).z.shape == (4, 4, 3)
     with pytest.raises(gg.InputRangeError, match="between 2 and 4"):
         control.scaling_field(grid=5)
     with pytest.raises(gg.InputRangeError, match="between 2 and 4"):
         control.scaling_field(grid=np.linspace(-1, 1, 5))
-    monkeypatch.setattr(control, "MAX_DIRECTIONS", 6)
+    monkeypatch.setattr(control.fields, "MAX_DIRECTIONS", 6)
     assert control.direction_gains(0.5, 6)[1].shape == (6, 2)
     assert control.anisotropy(a=0.5, n=6)["z"].shape == (6, 3)
     with pytest.raises(gg.InputRangeError, match="between 1 and 6"):
@@ -617,7 +617,7 @@ def test_scaling_field_with_other_flow_times_matches_the_per_point_evaluator(kw)
 
 
 def test_an_in_range_scaling_field_is_the_separable_one_bit_for_bit():
-    from geogait.design.schedule import separable_field
+    from geogait.gaits.fields import separable_field
 
     g = np.linspace(-1.0, 1.0, 7)
     f = control.scaling_field(grid=g, u2=(0.5, -0.5))

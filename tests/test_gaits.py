@@ -44,7 +44,7 @@ def stance_13_24():
 def subgait_pair(name, u1a, u1b, u2a, u2b, alpha_star=None):
     """``(z_a, z_b)`` of many gaits, each pair's subgaits by the fast evaluator."""
     stances = [gg.rigid_quadruped().stance(*p) for p in gg.GAIT_PAIRS[name]]
-    refs = gg.gaits.subgaits.default_reference(name, stances) if alpha_star is None else alpha_star
+    refs = gg.gaits.default_reference(name, stances) if alpha_star is None else alpha_star
     return tuple(gg.subgait_displacement(st, r, u1, u2)
                  for st, r, u1, u2 in zip(stances, refs, (u1a, u1b), (u2a, u2b)))
 
@@ -78,8 +78,8 @@ def test_backward_trot_is_inverse_of_forward_trot(trot):
 def test_slide_unit_and_fiducial_path_lengths_are_the_papers():
     """conventions C6: the slide unit is sigma = 0.4 (the reference implementation's
     (1.5 - 1) t0) and the fiducial path lengths are (t0, tpi) = (0.8, 0.8) (paper Sec. IV)."""
-    assert gg.gaits.subgaits.SIGMA == 0.4
-    assert gg.gaits.subgaits.T0 == (0.8, 0.8)
+    assert gg.gaits.SIGMA == 0.4
+    assert gg.gaits.T0 == (0.8, 0.8)
 
 
 @pytest.mark.parametrize("gait_u2, k, published", [
@@ -515,9 +515,9 @@ def test_bound_reference_is_found_and_does_not_depend_on_the_start(k, pair):
     """The search starts off the theta-panel's zero set and lands on one shape from anywhere
     near it: starts spread along the chosen level curve and starts off that level."""
     s = gg.rigid_quadruped().stance(*pair)
-    kind, start, level_of = gg.gaits.subgaits.REFERENCE_NEAR["bound"][k]
+    kind, start, level_of = gg.gaits.REFERENCE_NEAR["bound"][k]
     assert kind == "zero_theta" and abs(s.panel(np.asarray(start))[2]) > 0.1  # off the zero set
-    ref = gg.gaits.subgaits.default_reference("bound", [s, s])[k]
+    ref = gg.gaits.default_reference("bound", [s, s])[k]
     F0 = float(s.F(np.asarray(level_of)))
     # what a reference shape is: on the level, theta-panel zero, inside the window; and the
     # swap symmetry of a bound pair puts it on the diagonal alpha_1 = alpha_2
@@ -676,7 +676,7 @@ def test_reference_on_a_singular_shape_raises():
 def test_unknown_gait_name_raises_unknown_name_error_listing_the_gaits():
     for call in (lambda: gg.TwoBeatGait("gallop"), lambda: gg.cycle_displacement("gallop"),
                  lambda: gg.gaits.control.scaling_field("gallop", grid=3),
-                 lambda: gg.gaits.subgaits.default_reference("gallop", stance_13_24())):
+                 lambda: gg.gaits.default_reference("gallop", stance_13_24())):
         with pytest.raises(gg.UnknownNameError) as e:
             call()
         assert not isinstance(e.value, gg.UnknownLegError)  # a gait is not a leg
@@ -740,7 +740,7 @@ def test_stance_velocity_integrates_to_the_subgait_rotation():
 
 def test_rotated_panel_integral_reproduces_forward_trot_net_translation(trot):
     z = trot.net_displacement()
-    rotated = gg.gaits.subgaits.panel_integral(trot, 48, rotate=True)
+    rotated = gg.gaits.panel_integral(trot, 48, rotate=True)
     np.testing.assert_allclose(rotated[:2], z[:2], rtol=0, atol=1e-10)
 
 
@@ -749,7 +749,7 @@ def test_rotated_panel_integral_reproduces_a_steering_gaits_net_translation():
     g = gg.TwoBeatGait("trot", u1=(0.7, 0.9), u2=(0.6, -0.3))
     z = g.net_displacement()
     assert abs(z[2]) > 0.05 and abs(z[0]) > 0.05
-    rotated = gg.gaits.subgaits.panel_integral(g, 48, rotate=True)
+    rotated = gg.gaits.panel_integral(g, 48, rotate=True)
     np.testing.assert_allclose(rotated[:2], z[:2], rtol=0, atol=1e-9)
 
 
@@ -758,18 +758,18 @@ def test_panel_integral_theta_row_is_net_rotation_of_a_steering_gait():
     z = g.net_displacement()
     assert abs(z[2]) > 0.05  # the slides do turn the body
     for rotate in (False, True):
-        assert abs(gg.gaits.subgaits.panel_integral(g, 48, rotate=rotate)[2] - z[2]) < 1e-10
+        assert abs(gg.gaits.panel_integral(g, 48, rotate=rotate)[2] - z[2]) < 1e-10
 
 
 def test_per_subgait_panel_integrals_are_the_subgaits_rotations_and_sum_to_the_total():
     g = gg.TwoBeatGait("trot", u1=(0.5, 1.0), u2=(0.5, -0.25))
-    parts = gg.gaits.subgaits.panel_integral(g, 40, per_subgait=True)
+    parts = gg.gaits.panel_integral(g, 40, per_subgait=True)
     np.testing.assert_allclose(parts[:, 2], g.subgait_displacements()[:, 2], atol=1e-10)
-    np.testing.assert_allclose(parts.sum(0), gg.gaits.subgaits.panel_integral(g, 40), atol=1e-14)
+    np.testing.assert_allclose(parts.sum(0), gg.gaits.panel_integral(g, 40), atol=1e-14)
 
 
 def test_gauss_legendre_phase_integrates_polynomials_over_the_stance_exactly():
-    tau, w = gg.gaits.subgaits.gauss_legendre_phase(4)  # exact up to degree 7
+    tau, w = gg.gaits.gauss_legendre_phase(4)  # exact up to degree 7
     assert np.all((tau > 0) & (tau < np.pi))
     assert abs((w * tau ** 7).sum() - np.pi ** 8 / 8) < 1e-9
 
@@ -821,11 +821,11 @@ MESSAGES = [
      r"^the input arrays do not broadcast to one shape \(\[\(2,\), \(3,\)\]\)"),
     (lambda: gg.subgait_displacement(None, [0.0, 0.0], 1.0, 0.0), gg.ShapeInputError,
      r"^stance must be a StancePair \(e.g. system.stance\(1, 3\)\); got NoneType$"),
-    (lambda: gg.gaits.subgaits.default_reference("trot", [_S13]), gg.ShapeInputError,
+    (lambda: gg.gaits.default_reference("trot", [_S13]), gg.ShapeInputError,
      r"^a trot has two stance pairs; got 1 stances$"),
-    (lambda: gg.gaits.subgaits.default_reference("trot", [_S13, 1]), gg.ShapeInputError, r"^stance must"),
-    (lambda: gg.gaits.subgaits.gauss_legendre_phase(0), gg.InputRangeError, r"^n must be between 1 and"),
-    (lambda: gg.gaits.subgaits.panel_integral("trot"), gg.ShapeInputError,
+    (lambda: gg.gaits.default_reference("trot", [_S13, 1]), gg.ShapeInputError, r"^stance must"),
+    (lambda: gg.gaits.gauss_legendre_phase(0), gg.InputRangeError, r"^n must be between 1 and"),
+    (lambda: gg.gaits.panel_integral("trot"), gg.ShapeInputError,
      r"^gait must be a TwoBeatGait; got str$"),
     (lambda: _TROT.subgaits[0].displacement(["ode"]), gg.UnknownNameError,
      r"^unknown method \['ode'\]; choose one of closed_form, ode$"),
@@ -855,7 +855,7 @@ def test_each_bad_argument_gets_its_named_error_and_message(k):
 
 
 def test_sample_limit_is_checked_before_any_work(monkeypatch):
-    monkeypatch.setattr(gg.gaits.subgaits, "MAX_SAMPLES", 41)
+    monkeypatch.setattr(gg.gaits.trajectory, "MAX_SAMPLES", 41)
     tr = _TROT.trajectory(2, 20)  # 2 * 20 + 1 = 41 samples: exactly at the limit
     assert len(tr) == 41
     with pytest.raises(gg.InputRangeError, match=r"^2 cycles of 21 samples \(43 samples in all\) "
@@ -868,19 +868,19 @@ def test_sample_limit_is_checked_before_any_work(monkeypatch):
 
 
 def test_quadrature_limit(monkeypatch):
-    monkeypatch.setattr(gg.gaits.subgaits, "MAX_QUADRATURE", 5)
-    assert gg.gaits.subgaits.gauss_legendre_phase(5)[0].shape == (5,)
+    monkeypatch.setattr(gg.gaits.twobeat, "MAX_QUADRATURE", 5)
+    assert gg.gaits.gauss_legendre_phase(5)[0].shape == (5,)
     with pytest.raises(gg.InputRangeError, match="between 1 and 5"):
-        gg.gaits.subgaits.gauss_legendre_phase(6)
+        gg.gaits.gauss_legendre_phase(6)
 
 
 def test_in_range_inputs_at_the_ends_are_accepted():
     for u in ((1.0, -1.0), (-1.0, 1.0)):
-        gg.gaits.subgaits.check_inputs("u1", u)
-    np.testing.assert_array_equal(gg.gaits.subgaits.check_inputs("u", [3.0], lo=-5, hi=5), [3.0])
+        gg.gaits.check_inputs("u1", u)
+    np.testing.assert_array_equal(gg.gaits.check_inputs("u", [3.0], lo=-5, hi=5), [3.0])
     with pytest.raises(gg.InputRangeError, match=r"\[-5, 5\]"):
-        gg.gaits.subgaits.check_inputs("u", [6.0], lo=-5, hi=5)
-    np.testing.assert_array_equal(gg.gaits.subgaits.check_inputs("u", [6.0], allow=True), [6.0])
+        gg.gaits.check_inputs("u", [6.0], lo=-5, hi=5)
+    np.testing.assert_array_equal(gg.gaits.check_inputs("u", [6.0], allow=True), [6.0])
 
 
 # ------------------------------------------------------------------ mutation survivors

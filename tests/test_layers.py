@@ -28,8 +28,6 @@ ALLOWED = {
         "StancePair.flow/level_set/level_contours/reference_point delegate to flows",
     ("geogait.mechanics.stance", "geogait.mechanics.systems"):
         "StancePair checks its system's type",
-    ("geogait.gaits.control", "geogait.design.schedule"):
-        "scaling_field of the fiducial trot uses the schedule's separable kernel",
 }
 
 

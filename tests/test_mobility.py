@@ -16,7 +16,7 @@ import pytest
 import geogait as gg
 from geogait.mechanics import walk as fc
 from geogait.mobility import metrics as mb
-from geogait.gaits.subgaits import REFERENCE_NEAR
+from geogait.gaits import REFERENCE_NEAR
 
 BODIES = [mb.Body(1.0, 1.5, 0.0), mb.Body(0.7, 0.6, 0.3), mb.Body(1.8, 2.0, -0.4),
           mb.Body(0.5, 0.5, 0.5)]

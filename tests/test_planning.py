@@ -13,7 +13,7 @@ import pytest
 from scipy.optimize import least_squares
 
 import geogait as gg
-from geogait.design import planning as pl
+import geogait.design as pl
 from geogait.mechanics import se2
 
 
@@ -37,7 +37,7 @@ def wrapped(d):
 def test_inverse_of_forward_is_exact_and_no_more_effort(rng):
     for u in rng.uniform(-1, 1, size=(25, 4)):
         z = exact(u)
-        d = pl.inverse(z)
+        d = pl.design_gait(z)
         assert np.all(np.abs(d.u) <= 1.0)
         assert np.abs(wrapped(exact(d.u) - z)).max() < 1e-10
         assert d.residual < 1e-10 and not d.clipped and d.distance == 0.0
@@ -78,7 +78,7 @@ def _trace_family(z, u0, step=0.04):
 def test_inverse_effort_is_least_on_the_independently_traced_family(rng):
     for u in rng.uniform(-0.9, 0.9, size=(3, 4)):
         z = exact(u)
-        d = pl.inverse(z)
+        d = pl.design_gait(z)
         fam = _trace_family(z, u)
         assert len(fam) > 5
         assert np.abs(wrapped(exact(fam) - z)).max() < 1e-9  # they are solutions
@@ -90,7 +90,7 @@ def test_inverse_solution_is_first_order_optimal(rng):
     (the null space of dz/du, here from finite differences of the fast evaluator)."""
     checked = 0
     for u in rng.uniform(-0.8, 0.8, size=(10, 4)):
-        d = pl.inverse(exact(u))
+        d = pl.design_gait(exact(u))
         if np.abs(d.u).max() > 1 - 1e-6:
             continue  # on the box, the optimality condition has a multiplier
         h = 1e-6
@@ -103,7 +103,7 @@ def test_inverse_solution_is_first_order_optimal(rng):
 
 
 def test_inverse_result_fields_and_json(rng):
-    d = pl.inverse(exact([0.2, 0.7, -0.3, 0.1]))
+    d = pl.design_gait(exact([0.2, 0.7, -0.3, 0.1]))
     out = d.to_dict()
     assert out["u1"] == list(d.u1) and out["u2"] == list(d.u2) and len(out["z"]) == 3
     assert out["residual"] < 1e-10
@@ -112,7 +112,7 @@ def test_inverse_result_fields_and_json(rng):
 
 def test_inverse_is_deterministic(rng):
     z = exact(rng.uniform(-1, 1, 4))
-    a, b = pl.inverse(z), pl.inverse(z)
+    a, b = pl.design_gait(z), pl.design_gait(z)
     assert np.array_equal(a.u, b.u) and np.array_equal(a.z, b.z)
 
 
@@ -120,7 +120,7 @@ def test_inverse_is_deterministic(rng):
 def test_inverse_of_forward_for_bound_and_pace(gait, rng):
     for u in rng.uniform(-1, 1, size=(6 if gait == "bound" else 3, 4)):
         z = exact(u, gait)
-        d = pl.inverse(z, gait)
+        d = pl.design_gait(z, gait)
         assert np.abs(wrapped(exact(d.u, gait) - z)).max() < 1e-10
         assert d.effort <= u @ u + 1e-9
 
@@ -130,7 +130,7 @@ def test_pace_cannot_turn(rng):
     its nearest reachable point is the same translation without the turn."""
     z = exact(rng.uniform(-1, 1, 4), "pace")
     with pytest.raises(gg.UnreachableError) as e:
-        pl.inverse(z + [0, 0, 0.1], "pace")
+        pl.design_gait(z + [0, 0, 0.1], "pace")
     assert abs(e.value.nearest[2]) < 1e-12
     assert e.value.distance == pytest.approx(0.1, abs=1e-9)
 
@@ -138,7 +138,7 @@ def test_pace_cannot_turn(rng):
 def test_inverse_against_the_schedule_is_exact_on_the_schedule(rng):
     u = rng.uniform(-1, 1, 4)
     z = exact(u)
-    d = pl.inverse(z, model="schedule")
+    d = pl.design_gait(z, model="schedule")
     sched = pl.default_schedule()
     assert np.abs(wrapped(sched.lookup(d.u) - z)).max() < 1e-10
     assert np.abs(wrapped(exact(d.u) - z)).max() < 1e-4
@@ -146,13 +146,13 @@ def test_inverse_against_the_schedule_is_exact_on_the_schedule(rng):
 
 def test_inverse_rejects_bad_input():
     with pytest.raises(gg.ShapeInputError):
-        pl.inverse([np.nan, 1.0, 0.0])
+        pl.design_gait([np.nan, 1.0, 0.0])
     with pytest.raises(gg.ShapeInputError):
-        pl.inverse([0.0, 1.0])
+        pl.design_gait([0.0, 1.0])
     with pytest.raises(gg.UnknownNameError):
-        pl.inverse([0.0, 1.0, 0.0], gait="gallop")
+        pl.design_gait([0.0, 1.0, 0.0], gait="gallop")
     with pytest.raises(gg.InputRangeError):
-        pl.inverse([0.0, 1.0, 0.0], model="magic")
+        pl.design_gait([0.0, 1.0, 0.0], model="magic")
 
 
 # ---------------------------------------------------------------------------- unreachable
@@ -167,7 +167,7 @@ def samples():
                                     [0.0, 0.0, 0.5]])
 def test_unreachable_target_raises_with_the_nearest_reachable_point(target, samples):
     with pytest.raises(gg.UnreachableError) as info:
-        pl.inverse(target)
+        pl.design_gait(target)
     e = info.value
     assert isinstance(e, gg.GeogaitError)
     assert "nearest reachable displacement" in str(e) and f"{e.distance:.6g}" in str(e)
@@ -179,15 +179,15 @@ def test_unreachable_target_raises_with_the_nearest_reachable_point(target, samp
     d = np.linalg.norm(wrapped(samples - target), axis=-1)
     assert e.distance <= d.min() + 1e-9
     # the planner's clipping uses the same point
-    c = pl.inverse(target, clip=True)
+    c = pl.design_gait(target, clip=True)
     assert c.clipped and np.allclose(c.z, e.nearest, atol=1e-12)
     assert c.distance == pytest.approx(e.distance, abs=1e-12)
 
 
 def test_theta_weight_changes_the_nearest_point():
     target = [0.3, 1.0, 0.6]
-    a = pl.inverse(target, clip=True)
-    b = pl.inverse(target, clip=True, theta_weight=10.0)
+    a = pl.design_gait(target, clip=True)
+    b = pl.design_gait(target, clip=True, theta_weight=10.0)
     assert abs(b.z[2] - 0.6) < abs(a.z[2] - 0.6)  # a heavier angle is matched more closely
 
 
@@ -337,7 +337,7 @@ def test_solution_family_is_a_curve_of_solutions_with_least_effort_at_the_design
     assert np.allclose(gaps, np.diff(s), atol=1e-12) and gaps.max() < 0.03
     # both branches run to (within a step or two of) a face of the box
     assert np.abs(u[0]).max() > 0.95 and np.abs(u[-1]).max() > 0.95
-    d = pl.inverse(zt)
+    d = pl.design_gait(zt)
     i0 = int(np.argmin(np.abs(s)))
     assert s[i0] == 0.0 and np.array_equal(u[i0], d.u)
     assert (u ** 2).sum(1).min() >= d.effort - 1e-12

@@ -17,8 +17,10 @@ from scipy.sparse.linalg import spsolve
 
 import geogait as gg
 from geogait.mechanics import se2
-from geogait.gaits.subgaits import SIGMA, T0, default_reference
-from geogait.design.schedule import GaitModel, Schedule, separable_field
+from geogait.gaits import SIGMA, T0, default_reference
+from geogait.design.schedule import Schedule
+from geogait.gaits.fields import separable_field
+from geogait.gaits.model import GaitModel
 
 
 @pytest.fixture(scope="module")
@@ -249,7 +251,7 @@ def test_foreign_npz_is_a_data_file_error(tmp_path):
 
 
 def test_other_version_is_a_data_file_error(saved, tmp_path):
-    from geogait.design.schedule import _checksum
+    from geogait.design.schedule import checksum
 
     def old(meta):
         meta.pop("sha256")
@@ -260,7 +262,7 @@ def test_other_version_is_a_data_file_error(saved, tmp_path):
     bad = _rewrite(saved, tmp_path / "old.npz", edit_meta=old)
     with np.load(bad) as npz:  # give it a valid checksum, so only the version is wrong
         meta = json.loads(str(npz["metadata"][()]))
-    meta["sha256"] = _checksum(meta, tables)
+    meta["sha256"] = checksum(meta, tables)
     np.savez(bad, metadata=np.array(json.dumps(meta)), tables=tables)
     with pytest.raises(gg.DataFileError, match="0.0.1"):
         Schedule.load(bad)
@@ -288,7 +290,7 @@ def test_separable_field_equals_control_fields(gait):
 def test_the_solvers_direct_spline_call_equals_scipys_public_one():
     """GaitModel._jac_lists calls scipy's C evaluator directly; the numbers must be those of
     BSpline.__call__, bit for bit, also outside the fitted range (extrapolation)."""
-    from geogait.design import schedule
+    from geogait.gaits import model as schedule
 
     m = schedule.GaitModel("trot")
     s = np.array([0.31, -0.77, 1.2, -1.9])

@@ -230,4 +230,4 @@ def test_stance_pairs_are_cached_per_system():
     assert q.stance(1, 3).legs == (q.leg(1), q.leg(3))
     assert gg.GAIT_PAIRS == {"trot": ((1, 3), (2, 4)), "bound": ((1, 2), (3, 4)),
                              "pace": ((2, 3), (1, 4))}
-    assert gg.gaits.subgaits.GAIT_PAIRS is gg.GAIT_PAIRS
+    assert gg.gaits.pairs.GAIT_PAIRS is gg.GAIT_PAIRS

@@ -13,7 +13,7 @@ each published reading can be set beside three numbers:
   RK45 at MATLAB ode45's defaults (``RelTol = 1e-3``, ``AbsTol = 1e-6``,
   ``MaxStep = 0.1 |t_f - t_0|``);
 * **exact** -- the library's own result for the same stance paths (group products,
-  :class:`~geogait.gaits.subgaits.TwoBeatGait`).
+  :class:`~geogait.gaits.twobeat.TwoBeatGait`).
 
 The recipe (conventions C8).  Let :math:`V = d\,\Delta\alpha_F` with ``d = -1`` for
 the forward trot's subgaits, ``t = (t0, tpi) = (0.8, 0.8)``, and let the body start at the
@@ -64,7 +64,7 @@ from geogait.mechanics import se2
 from geogait._arrays import as_last, finite
 from geogait.gaits.control import DATA_DIR, labelled_gaits
 from geogait.errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
-from geogait.gaits.subgaits import (
+from geogait.gaits import (
     T0,
     TwoBeatGait,
     default_reference,
@@ -72,7 +72,7 @@ from geogait.gaits.subgaits import (
     subgait_displacement,
     turning_radius,
 )
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 from geogait.mechanics.systems import rigid_quadruped
 
 __all__ = [

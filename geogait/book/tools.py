@@ -830,7 +830,7 @@ def schedule_error_table(rows, default=(17, 3, "float32")) -> str:
 
 
 def extent_table(extent) -> str:
-    """Markdown table of the reachable set's extremes per cycle (:func:`geogait.design.planning.reachable_extent`).
+    """Markdown table of the reachable set's extremes per cycle (:func:`geogait.design.reach.reachable_extent`).
 
     One row per direction: the extreme over all inputs and the pure one (the other two
     components zero), each with its inputs.

@@ -14,7 +14,7 @@ import numpy as np
 
 from geogait._io import atomic_write
 from geogait._io import check_out_path as _check_out_path
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 
 __all__ = ["Parser", "number", "count", "positive_int", "check_out_path", "write_output",
            "parse_labels", "add_gait_args", "recording_path", "human_size", "clean_zero",

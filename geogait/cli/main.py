@@ -33,8 +33,8 @@ sub-parsers and by raising, never printing, its errors)
   is an argument error naming the option.
 * :func:`count` -- ``type=count(lo, hi)`` for whole numbers with bounds (a grid size, a
   number of samples, a port): the bound is in the message, so that work a request may ask
-  for is bounded before any is done (:data:`geogait.gaits.control.MAX_GRID`,
-  :data:`geogait.gaits.subgaits.MAX_SAMPLES`).
+  for is bounded before any is done (:data:`geogait.gaits.fields.MAX_GRID`,
+  :data:`geogait.gaits.trajectory.MAX_SAMPLES`).
 * :func:`check_out_path` -- call it on an ``--out`` before computing: a missing or
   read-only folder, or a path that is a folder, is a bad argument (exit 2) naming the
   user's path.
@@ -70,7 +70,7 @@ from geogait._version import __version__
 from geogait.gaits import control
 from geogait.mechanics import se2
 from geogait.errors import GeogaitError, InputRangeError
-from geogait.gaits.subgaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGait
+from geogait.gaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGait
 from geogait.cli.common import (
     API_TO_CLI, EXIT_CODES, PROG, PROGRESS_GAITS, Parser, clean_zero, format_pose, json_float,
     write_csv, add_gait_args, check_out_path, count, parse_labels,

@@ -25,7 +25,7 @@ import json
 import math
 
 from geogait.errors import InputRangeError, UnknownNameError
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 
 __all__ = ["add_parsers", "cmd_mobility", "cmd_sweep", "parse_body"]
 

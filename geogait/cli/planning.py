@@ -8,12 +8,12 @@ reports like every other command's errors (one line, exit status 2).
   [--dtype T] [--json]`` -- build a gain schedule (:class:`geogait.design.schedule.Schedule`),
   check it against the exact evaluator and save it;
 * ``inverse --to X Y THETA [--gait G] [--clip] [--model M] [--schedule FILE] [--json]`` --
-  the least-effort inputs of one displacement per cycle (:func:`geogait.design.planning.inverse`);
+  the least-effort inputs of one displacement per cycle (:func:`geogait.design.inverse.design_gait`);
   an unreachable target is an error (exit 2, naming the nearest reachable displacement)
   unless ``--clip``;
 * ``follow --path figure8 [--cycles N] [--closed-loop] [--seed S] [--no-slip] [--json]
   [--record [--out PATH]]`` -- receding-horizon path following against a slipping robot
-  (:func:`geogait.design.planning.follow`), open loop unless ``--closed-loop``; ``--record``
+  (:func:`geogait.design.following.follow`), open loop unless ``--closed-loop``; ``--record``
   writes a rerun recording of the run (:func:`geogait.output.scenarios.path_following`).
 
 >>> import argparse
@@ -32,7 +32,7 @@ from pathlib import Path
 
 from geogait.cli.common import positive_int
 from geogait.errors import GeogaitError
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 
 __all__ = ["add_parsers", "cmd_schedule", "cmd_inverse", "cmd_follow", "inverse_report"]
 
@@ -135,7 +135,7 @@ def cmd_schedule(args) -> int:
 
 # --------------------------------------------------------------------------- inverse
 def inverse_report(design) -> dict:
-    """The ``inverse`` command's JSON object from an :class:`~geogait.design.planning.InverseDesign`.
+    """The ``inverse`` command's JSON object from an :class:`~geogait.design.inverse.GaitDesign`.
 
     ``u1``, ``u2`` (each a pair: the first and the second subgait's input, 13 and 24 for
     the trot), ``z`` -- the *exact* displacement per cycle of those inputs (the fast
@@ -143,12 +143,12 @@ def inverse_report(design) -> dict:
     (angle wrapped); then the solver's own fields (``clipped``, ``distance``, ``effort``...).
 
     >>> from geogait.design import planning
-    >>> r = inverse_report(planning.inverse([0.0, 1.0, 0.0]))
+    >>> r = inverse_report(planning.design_gait([0.0, 1.0, 0.0]))
     >>> r["residual"] < 1e-10, len(r["u1"]), len(r["u2"])
     (True, 2, 2)
     """
     from geogait.mechanics import se2
-    from geogait.gaits.subgaits import cycle_displacement
+    from geogait.gaits import cycle_displacement
 
     u = design.u
     z = cycle_displacement(design.gait, u[0], u[1], u[2], u[3])
@@ -169,7 +169,7 @@ def cmd_inverse(args) -> int:
     if not all(math.isfinite(v) for v in args.to):
         raise GeogaitError(f"--to must be three finite numbers X Y THETA; got {args.to}")
     sched = None if args.schedule is None else Schedule.load(args.schedule, gait=args.gait)
-    d = planning.inverse(args.to, args.gait, clip=args.clip, model=args.model,
+    d = planning.design_gait(args.to, args.gait, clip=args.clip, model=args.model,
                          schedule=sched)
     rep = inverse_report(d)
     if args.json:

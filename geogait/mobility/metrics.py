@@ -31,7 +31,7 @@ metric                    definition (per gait cycle, exact group product ``z = 
 The paper (Sec. V) says that for longer hind limbs the scaling input should scale
 ``(t0, tpi)`` by the limb-length ratio to keep a pure translation; ``pure_ratio`` against
 ``limb_ratio`` tests that (:func:`geogait.mobility.sweep.hind_limb_claim` over a sweep).  The reference
-shapes are the library's (:data:`geogait.gaits.subgaits.REFERENCE_NEAR`, the finder
+shapes are the library's (:data:`geogait.gaits.pairs.REFERENCE_NEAR`, the finder
 :func:`geogait.mechanics.flows.reference_point`); a body for which the finder fails raises its named
 error.
 
@@ -71,7 +71,7 @@ from geogait.mechanics import walk as _fastcurve
 from geogait.mechanics import se2
 from geogait._arrays import finite
 from geogait.errors import InputRangeError, UnknownNameError
-from geogait.gaits.subgaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, stance_arc, turning_radius
+from geogait.gaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, stance_arc, turning_radius
 from geogait.mechanics.systems import System, sprawled_quadruped
 from geogait.tolerances import ROTATION_ZERO, TRANSLATION_ZERO
 
@@ -206,7 +206,7 @@ class GaitEvaluator:
     """Exact per-cycle displacements of one gait of one system, over arrays of inputs.
 
     Builds the two reference shapes and level curves once (the library's reference finder
-    :data:`~geogait.gaits.subgaits.REFERENCE_NEAR`, or the same search done by
+    :data:`~geogait.gaits.pairs.REFERENCE_NEAR`, or the same search done by
     ``geogait.mechanics.walk``), then evaluates the stance ends of paper eq. 13-14 on the level
     curves and the closed-form holonomy, vectorised, and composes the two subgaits on SE(2).
 

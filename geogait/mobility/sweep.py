@@ -53,7 +53,7 @@ import numpy as np
 from geogait._io import atomic_write
 from geogait.errors import DataFileError, GeogaitError, InputRangeError, UnknownNameError
 from geogait.mobility.metrics import RADII, Body, check_settings, metrics
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 
 __all__ = [
     "Grid", "Cell", "SweepReport", "SchedulerError", "default_grid", "smoke_grid",

@@ -1,6 +1,6 @@
 r"""The named scenarios that the book shows and records (pure: no rerun, no matplotlib).
 
-A :class:`Scenario` bundles one sampled :class:`~geogait.gaits.subgaits.Trajectory` with the
+A :class:`Scenario` bundles one sampled :class:`~geogait.gaits.trajectory.Trajectory` with the
 stance pairs to show in shape space, a title, a markdown description, its parameters
 (JSON-able) and the paper panel it reproduces (paper Figs. 2g, 4b, 6b, 6c, 6f).
 :data:`SCENARIOS` is the catalogue: name -> :class:`ScenarioSpec` (builder, title, paper
@@ -25,7 +25,7 @@ import numpy as np
 from geogait.gaits import control
 from geogait.mechanics import se2
 from geogait.errors import InputRangeError, UnknownNameError
-from geogait.gaits.subgaits import T0, Subgait, Trajectory, TwoBeatGait, composite, subgait_trajectory
+from geogait.gaits import T0, Subgait, Trajectory, TwoBeatGait, composite, subgait_trajectory
 from geogait.mechanics.systems import four_bar
 
 __all__ = [
@@ -77,7 +77,7 @@ class Scenario:
     figure : str
         The paper panel, e.g. ``"Fig. 4b"`` (``""`` for a custom gait).
     gaits : list of (gait, cycles)
-        The gaits run in sequence (a :class:`~geogait.gaits.subgaits.TwoBeatGait`, or a
+        The gaits run in sequence (a :class:`~geogait.gaits.twobeat.TwoBeatGait`, or a
         :class:`~geogait.gaits.subgaits.Subgait` for the four-bar).
     following : FollowResult, optional
         For a path-following run (:func:`path_following`): the planner's result, whose
@@ -106,7 +106,7 @@ class Scenario:
         >>> (sc.displacement().round(6) + 0.0).tolist()
         [0.0, 8.671421, 0.0]
 
-        A path-following run (``following``, a :class:`~geogait.design.planning.FollowResult`)
+        A path-following run (``following``, a :class:`~geogait.design.following.FollowResult`)
         slips every cycle, so there it is the executed net displacement, from the first to
         the last cycle-end pose.
         """
@@ -296,7 +296,7 @@ def direction_control(
 def steering_composite(smoke: bool = False, n_per_cycle: int | None = None) -> Scenario:
     """The Fig. 6f composite: labelled gaits 4-15, three cycles each (100 samples per cycle).
 
-    Built by :func:`geogait.gaits.control.labelled_run`.
+    Built by :func:`geogait.gaits.labelled.labelled_run`.
 
     >>> sc = steering_composite(smoke=True)
     >>> len(sc.gaits), sc.params["labels"][0], sc.params["labels"][-1]
@@ -347,11 +347,11 @@ def path_following(smoke: bool = False, path: str = "figure8", closed_loop: bool
                    model: str = "schedule", n_per_cycle: int | None = None) -> Scenario:
     """A receding-horizon path-following run against a slipping robot (issue 13).
 
-    :func:`geogait.design.planning.follow` plans one gait per cycle towards the next reference pose
+    :func:`geogait.design.following.follow` plans one gait per cycle towards the next reference pose
     of the named path (``figure8`` by default), in closed loop (the planner sees the measured
     pose) or open loop, against a robot whose every cycle slips (seeded
-    :class:`~geogait.design.planning.SlipModel`; ``slip=False`` for none).  The trajectory is
-    :meth:`~geogait.design.planning.FollowResult.trajectory` (the planned gaits, slipped); the
+    :class:`~geogait.design.following.SlipModel`; ``slip=False`` for none).  The trajectory is
+    :meth:`~geogait.design.following.FollowResult.trajectory` (the planned gaits, slipped); the
     result rides along as ``following``.  ``smoke`` only lowers the samples per cycle: the
     plan is the same.
 

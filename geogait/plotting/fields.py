@@ -3,7 +3,7 @@
 Every drawing function draws onto the ``Axes`` it is given and returns what it drew;
 the ``*_figure`` functions lay out a chapter's multi-panel figure (sized for the book's
 7.7 in column, text at 9 pt or more) from those drawings and return the ``Figure``.
-Inputs are plain arrays (a :class:`geogait.gaits.control.Field`'s ``a``, ``b`` and ``z``), so
+Inputs are plain arrays (a :class:`geogait.gaits.fields.Field`'s ``a``, ``b`` and ``z``), so
 nothing here computes locomotion; the body paths of Fig. 6b and 6f are in
 :mod:`geogait.plotting.world`.
 
@@ -57,7 +57,7 @@ SMALL = 9
 
 def field_panels(axes, field, *, vlims=(None, None, None), zero_tol=1e-9, ylabel_all=False,
                  cbar_location="top"):
-    """The x, y and theta panels of a :class:`~geogait.gaits.control.Field` on three axes.
+    """The x, y and theta panels of a :class:`~geogait.gaits.fields.Field` on three axes.
 
     Each is a :func:`~geogait.plotting.diverging_heatmap` of one component with its zero
     contour, and a colour bar (on top by default) labelled with the component and its
@@ -253,7 +253,7 @@ def theta_profiles(ax, profiles):
     """Net rotation per cycle along the two diagonals of a sliding field.
 
     ``profiles = (u_diag, theta_diag, u_anti, theta_anti)`` as returned by
-    :func:`geogait.gaits.control.diagonal_profile` with sign +1 and -1, each shape ``(m,)``.
+    :func:`geogait.gaits.fields.diagonal_profile` with sign +1 and -1, each shape ``(m,)``.
     Returns the two Line2D.
     """
     s_d, th_d, s_a, th_a = profiles

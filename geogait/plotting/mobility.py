@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.gaits import GAIT_PAIRS
 from geogait.plotting import diverging_heatmap
 from geogait.plotting.shape_space import draw_F_contours, draw_stance_path, mark_singular, shape_axes
 

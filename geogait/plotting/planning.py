@@ -2,7 +2,7 @@ r"""Gain schedules, the reachable set, inverse design and path following (chapte
 
 Every function draws onto the ``Axes`` it is given (one, or a short sequence for a row of
 panels) and returns what it drew; the numbers come from :mod:`geogait.design.schedule` and
-:mod:`geogait.design.planning`, nothing here computes locomotion.
+:mod:`geogait.design.inverse` and :mod:`geogait.design.following`, nothing here computes locomotion.
 
 >>> import matplotlib
 >>> matplotlib.use("Agg")
@@ -106,9 +106,9 @@ def reachable_slices(axes, reachable, thetas, tol: float = 0.01, *, extent=None,
     """Slices of the reachable set: the positions ``(x, y)`` reached with ``theta`` near each value.
 
     One axes per ``theta`` in ``thetas``: the exact samples of ``reachable`` (a
-    :class:`~geogait.design.planning.ReachableSet`) whose rotation is within ``tol`` of it, counted
+    :class:`~geogait.design.reach.ReachableSet`) whose rotation is within ``tol`` of it, counted
     in square cells of side ``cell`` (log colour scale; white: no sample), on shared limits.
-    ``extent`` (from :func:`geogait.design.planning.reachable_extent`) adds the bounding box of the
+    ``extent`` (from :func:`geogait.design.reach.reachable_extent`) adds the bounding box of the
     whole set as a dashed rectangle.  Returns the histogram images.
     """
     b = reachable.bounds()
@@ -164,7 +164,7 @@ def solution_family(ax_u, ax_e, s, u, *, chosen: int | None = None):
     """The one-parameter family of inputs that give one displacement, and their effort.
 
     ``ax_u``: the four inputs against the arc length ``s`` along the family
-    (:func:`geogait.design.planning.solution_family`); ``ax_e``: the effort ``|u|^2``.  The design
+    (:func:`geogait.design.inverse.solution_family`); ``ax_e``: the effort ``|u|^2``.  The design
     (index ``chosen``, by default ``s = 0``) is marked on both.  Returns the lines.
     """
     s, u = np.asarray(s, float), np.asarray(u, float)
@@ -223,7 +223,7 @@ def following_path(ax, run, *, color=LOOP_COLORS["closed"], robots=(), label=Non
                    reference=True):
     """One path-following run: the reference path, the executed cycle ends and path.
 
-    ``run`` is a :class:`~geogait.design.planning.FollowResult`; ``robots`` are cycle indices at
+    ``run`` is a :class:`~geogait.design.following.FollowResult`; ``robots`` are cycle indices at
     which to draw the robot at its executed pose (a neutral shape, stance feet of the
     first subgait).  Returns the artists.
     """
@@ -266,7 +266,7 @@ def loop_paths(ax, runs, *, robots=()):
 def tracking_errors(ax_ct, ax_hd, runs):
     """Cross-track and heading error at every cycle end, one line per run of ``runs``.
 
-    ``runs`` maps a name (``"closed"``, ``"open"``) to a :class:`~geogait.design.planning.FollowResult`.
+    ``runs`` maps a name (``"closed"``, ``"open"``) to a :class:`~geogait.design.following.FollowResult`.
     Returns the lines.
     """
     arts = []

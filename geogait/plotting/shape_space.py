@@ -562,7 +562,7 @@ def draw_variant_paths(axes, variants, colors, label, reference, n=101, limits=N
     ----------
     axes : sequence of Axes, one per variant
     variants : dict
-        Input value -> :class:`~geogait.gaits.subgaits.TwoBeatGait`, drawn in order.
+        Input value -> :class:`~geogait.gaits.twobeat.TwoBeatGait`, drawn in order.
     colors : dict
         Input value -> matplotlib colour.
     label : str

@@ -3,7 +3,7 @@ r"""Motion in the world plane (Figs. 2g, 4b, 5, 6b, 6f): body paths, robot snaps
 :func:`cycle_end_paths` draws the same run computed several ways (the reproduction audit).
 
 Every function draws onto the ``Axes`` it is given and returns what it drew.  Inputs
-are a :class:`geogait.gaits.subgaits.Trajectory` (``pose (n, 3)``, ``alpha (n, n_legs)``,
+are a :class:`geogait.gaits.trajectory.Trajectory` (``pose (n, 3)``, ``alpha (n, n_legs)``,
 ``contact (n, n_legs)``, ``feet (n, n_legs, 2)``, ``cycle`` and ``segment (n,)``) or
 per-cycle displacements ``z (3,)``; nothing here computes locomotion.
 
@@ -371,7 +371,7 @@ def body_path(ax, trajectory, *, labels=None, colors=SEGMENT_COLORS, arrow_len=0
     --------
     >>> import geogait as gg
     >>> from matplotlib.figure import Figure
-    >>> tr = gg.gaits.subgaits.composite([(gg.TwoBeatGait("trot"), 1),
+    >>> tr = gg.gaits.composite([(gg.TwoBeatGait("trot"), 1),
     ...                          (gg.TwoBeatGait("trot", u1=(-1, 1)), 1)], n_per_cycle=10)
     >>> out = body_path(Figure().subplots(), tr, labels=["4", "10"])
     >>> len(out["labels"])
