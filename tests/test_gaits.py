@@ -916,3 +916,46 @@ def test_stance_ends_name_the_bad_input():
         gg.stance_ends(st, [0.0, 0.0], [np.nan], [0.0])
     with pytest.raises(gg.ShapeInputError, match=r"^u2 must be finite"):
         gg.stance_ends(st, [0.0, 0.0], [0.0], [np.inf])
+
+
+# ---------------------------------------------------------------------------- issue 17: one home
+def test_cycle_evaluator_is_the_fast_evaluator_bit_for_bit(rng):
+    """CycleEvaluator, cycle_displacement, GaitModel.displacement and the product of the
+    two subgait_displacement calls are one evaluator: the same bits."""
+    from geogait.gaits import CycleEvaluator, GaitModel, resolve_gait
+
+    u = rng.uniform(-1, 1, size=(50, 4))
+    for gait in ("trot", "bound", "pace"):
+        ev = CycleEvaluator(gait)
+        z = ev.cycle(*u.T)
+        parts = resolve_gait(gait)
+        za, zb = (gg.subgait_displacement(st, a, u[:, k], u[:, k + 2])
+                  for k, (st, a) in enumerate(zip(parts.stances, parts.alpha_star)))
+        assert np.array_equal(z, se2.compose(za, zb))
+        assert np.array_equal(z, gg.cycle_displacement(gait, *u.T))
+    assert np.array_equal(GaitModel("trot").displacement(u), CycleEvaluator("trot").cycle(*u.T))
+
+
+@pytest.mark.parametrize("call", [
+    lambda: gg.gaits.check_gait("gallop"),
+    lambda: gg.gaits.resolve_gait("gallop"),
+    lambda: gg.TwoBeatGait("gallop"),
+    lambda: gg.cycle_displacement("gallop"),
+    lambda: gg.gaits.GaitModel("gallop"),
+    lambda: gg.gaits.scaling_field("gallop", grid=3),
+])
+def test_every_gait_check_gives_the_one_message(call):
+    with pytest.raises(gg.UnknownNameError) as e:
+        call()
+    assert str(e.value) == "unknown gait 'gallop'; choose one of bound, pace, trot"
+
+
+def test_the_wraps_keep_their_conventions(rng):
+    from geogait.gaits.pairs import unwind, wrap_mod
+
+    x = rng.uniform(-20, 20, 2000)
+    assert np.array_equal(unwind(x), x - 2 * np.pi * np.round(x / (2 * np.pi)))
+    assert [unwind(float(v)) for v in x] == unwind(x).tolist()  # floats and arrays agree
+    assert np.array_equal(wrap_mod(x), (x + np.pi) % (2 * np.pi) - np.pi)
+    assert np.all((wrap_mod(x) >= -np.pi) & (wrap_mod(x) < np.pi))
+    assert np.abs(se2.wrap(x) - unwind(x)).max() < 1e-13

@@ -366,3 +366,23 @@ def test_executed_trajectory_passes_the_cycle_ends_and_pins_feet_without_slip():
     assert np.allclose(tr.pose[::12], slipping.poses, atol=1e-12)
     with pytest.raises(gg.InputRangeError):
         slipping.trajectory(12, cycles=range(10, 20))
+
+
+@pytest.mark.parametrize("call", [
+    lambda: pl.Schedule.build("gallop", resolution=4),
+    lambda: pl.reachable_set("gallop", n=2),
+    lambda: pl.default_schedule("gallop"),
+])
+def test_design_checks_the_gait_with_the_one_message(call):
+    with pytest.raises(gg.UnknownNameError) as e:
+        call()
+    assert str(e.value) == "unknown gait 'gallop'; choose one of bound, pace, trot"
+
+
+def test_schedule_tables_are_the_evaluators_subgaits():
+    from geogait.gaits import CycleEvaluator
+
+    sched = pl.Schedule.build("bound", resolution=5, dtype="float64")
+    U1, U2 = np.meshgrid(sched.grid, sched.grid, indexing="ij")
+    ev = CycleEvaluator("bound")
+    assert all(np.array_equal(sched.tables[k], ev.subgait(k, U1, U2)) for k in (0, 1))

@@ -24,7 +24,9 @@ from geogait.gaits.twobeat import TwoBeatGait
 from geogait.design.paths import ReferencePath, reference_path, tracking_errors
 from geogait.design.schedule import Schedule
 
-__all__ = ['SlipModel', 'FollowResult', 'plan_cycle', 'follow', 'compare_loops']
+__all__ = [
+    "SlipModel", "FollowResult", "plan_cycle", "follow", "compare_loops"
+]
 
 @dataclass(frozen=True)
 class SlipModel:
@@ -77,7 +79,7 @@ class FollowResult:
     clip_distance : array, shape (N,)
     slip_scale, slip_heading : arrays, shape (N,)
     cross_track, heading_error, position_error : arrays, shape (N + 1,)
-        See :func:`tracking_errors`.
+        See :func:`~geogait.design.paths.tracking_errors`.
     """
 
     path: ReferencePath
@@ -230,7 +232,7 @@ def follow(path="figure8", gait="trot", *, cycles=None, closed_loop=True, slip=N
     path : str, ReferencePath or array shaped (N + 1, 3)
     gait : {"trot", "bound", "pace"}
     cycles : int, optional
-        For a named path (see :func:`reference_path`).
+        For a named path (see :func:`~geogait.design.paths.reference_path`).
     closed_loop : bool
     slip : SlipModel, optional
         ``SlipModel()`` (seed 0) by default; ``SlipModel(scale=(1, 1), heading=0)`` for none.

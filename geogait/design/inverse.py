@@ -27,9 +27,12 @@ from geogait.design.schedule import Schedule
 from geogait.design.solver import SOLVE_TOL, effort, null_step, residual, solve_slsqp, solve_sqp
 from geogait.gaits.pairs import check_gait, unwind
 
-__all__ = ['GaitDesign', 'design_gait', 'solution_family', 'nearest_reachable', 'default_model', 'default_schedule', 'solve_models', 'check_target', 'REACH_TOL', 'N_SEEDS']
+__all__ = [
+    "GaitDesign", "design_gait", "solution_family", "nearest_reachable", "default_model",
+    "default_schedule", "solve_models", "check_target", "REACH_TOL", "N_SEEDS"
+]
 
-#: ... and as reachable (on the boundary) when its distance to the reachable set is below this.
+#: A target counts as reachable (on the boundary) within this distance of the reachable set.
 REACH_TOL = 1e-10
 #: Default number of schedule samples the solver starts from, per gait (the bound's families
 #: fold more: with three starts about 1 target in 20 ends on a higher local minimum).

@@ -14,7 +14,9 @@ from geogait._arrays import as_last
 from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError
 from geogait.mechanics import se2
 
-__all__ = ['PATH_NAMES', 'ReferencePath', 'reference_path', 'tracking_errors']
+__all__ = [
+    "PATH_NAMES", "ReferencePath", "reference_path", "tracking_errors"
+]
 
 #: The named reference paths of :func:`reference_path` and their default number of cycles.
 PATH_NAMES = {"circle": 40, "figure8": 64, "lane_change": 18, "parallel_park": 12}

@@ -13,12 +13,14 @@ from scipy.optimize import minimize
 
 from geogait.errors import InputRangeError
 from geogait.gaits.pairs import SIGMA, T0
-from geogait.gaits.subgaits import subgait_displacement
+from geogait.gaits.evaluator import CycleEvaluator
 from geogait.mechanics import se2
 from geogait.design.inverse import default_model
-from geogait.gaits.pairs import resolve_gait, wrap_mod
+from geogait.gaits.pairs import wrap_mod
 
-__all__ = ['ReachableSet', 'reachable_set', 'reachable_extent']
+__all__ = [
+    "ReachableSet", "reachable_set", "reachable_extent"
+]
 
 @dataclass(frozen=True)
 class ReachableSet:
@@ -52,7 +54,7 @@ def reachable_set(gait="trot", n=25, system=None, t0=T0[0], tpi=T0[1], sigma=SIG
     """Sample the reachable set exactly on an ``n``-point grid per input.
 
     Each subgait's table needs ``n**2`` exact evaluations
-    (:func:`geogait.gaits.subgaits.subgait_displacement`); the ``n**4`` cycles are their group
+    (:meth:`~geogait.gaits.evaluator.CycleEvaluator.subgait`); the ``n**4`` cycles are their group
     products.
 
     >>> rs = reachable_set(n=5)
@@ -61,11 +63,10 @@ def reachable_set(gait="trot", n=25, system=None, t0=T0[0], tpi=T0[1], sigma=SIG
     """
     if not isinstance(n, (int, np.integer)) or n < 2:
         raise InputRangeError(f"n must be an integer >= 2; got {n!r}")
-    parts = resolve_gait(gait, system, alpha_star)
-    stances, refs = parts.stances, parts.alpha_star
+    ev = CycleEvaluator(gait, system, t0, tpi, sigma, alpha_star)
     g = np.linspace(-1.0, 1.0, int(n))
     U1, U2 = np.meshgrid(g, g, indexing="ij")
-    ta, tb = (subgait_displacement(st, a, U1, U2, t0, tpi, sigma) for st, a in zip(stances, refs))
+    ta, tb = ev.subgait(0, U1, U2), ev.subgait(1, U1, U2)
     z = se2.compose(ta[:, None, :, None, :], tb[None, :, None, :, :])  # (u1a, u1b, u2a, u2b)
     u = np.stack(np.meshgrid(g, g, g, g, indexing="ij"), -1)
     return ReachableSet(gait, u.reshape(-1, 4), z.reshape(-1, 3))

@@ -23,15 +23,17 @@ from scipy.interpolate import NdBSpline, make_interp_spline
 
 from geogait._io import atomic_write
 from geogait.errors import DataFileError, InputRangeError
-from geogait.gaits.evaluator import cycle_displacement
+from geogait.gaits.evaluator import CycleEvaluator
 from geogait.gaits.model import INPUT_NAMES, GaitModel, check_u, compose_jacobian, compose_jacobian1, fiducial_model
 from geogait.gaits.pairs import GAIT_PAIRS, SIGMA, T0
-from geogait.gaits.subgaits import subgait_displacement
 from geogait.mechanics import se2
 from geogait.mechanics.systems import Leg, System, rigid_quadruped
 from geogait.gaits.pairs import resolve_gait
 
-__all__ = ['Schedule', 'checksum', 'SCHEDULE_SCHEMA', 'SCHEDULE_FORMAT', 'DEFAULT_RESOLUTION', 'DEFAULT_DEGREE', 'DEFAULT_DTYPE']
+__all__ = [
+    "Schedule", "checksum", "SCHEDULE_SCHEMA", "SCHEDULE_FORMAT", "DEFAULT_RESOLUTION",
+    "DEFAULT_DEGREE", "DEFAULT_DTYPE"
+]
 
 #: The schedule file's schema tag and format version (bumped when the layout changes).
 SCHEDULE_SCHEMA, SCHEDULE_FORMAT = "geogait.schedule", 1
@@ -150,11 +152,11 @@ class Schedule:
                 f"resolution must be an integer >= degree + 1 = {degree + 1}; got {resolution!r}")
         if str(dtype) not in ("float32", "float64"):
             raise InputRangeError(f"dtype must be 'float32' or 'float64'; got {dtype!r}")
-        _, system, stances, refs = resolve_gait(gait, system, alpha_star)
+        ev = CycleEvaluator(gait, system, t0, tpi, sigma, alpha_star)
+        system, refs = ev.system, ev.alpha_star
         grid = np.linspace(-1.0, 1.0, int(resolution))
         U1, U2 = np.meshgrid(grid, grid, indexing="ij")
-        tables = np.stack([subgait_displacement(st, a, U1, U2, t0, tpi, sigma)
-                           for st, a in zip(stances, refs)]).astype(str(dtype))
+        tables = np.stack([ev.subgait(k, U1, U2) for k in (0, 1)]).astype(str(dtype))
         from geogait._version import __version__
 
         meta = {
@@ -262,7 +264,7 @@ class Schedule:
         return quad if legs == quad.legs else System(legs, self.meta["system"]["name"])
 
     def model(self) -> GaitModel:
-        """The exact :class:`GaitModel` with this schedule's parameters (built once, cached)."""
+        """The exact :class:`~geogait.gaits.model.GaitModel` with this schedule's parameters (built once, cached)."""
         if getattr(self, "_model", None) is None:
             m = self.meta
             refs = [np.array(a) for a in m["alpha_star"]]
@@ -282,9 +284,8 @@ class Schedule:
         """
         u = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(int(n), 4))
         m = self.meta
-        z = cycle_displacement(m["gait"], u[:, 0], u[:, 1], u[:, 2], u[:, 3],
-                              system=self.system(), t0=m["t0"], tpi=m["tpi"], sigma=m["sigma"],
-                              alpha_star=[np.array(a) for a in m["alpha_star"]])
+        z = CycleEvaluator(m["gait"], self.system(), m["t0"], m["tpi"], m["sigma"],
+                           [np.array(a) for a in m["alpha_star"]]).cycle(*u.T)
         d = self.lookup(u) - z
         d[:, 2] = se2.wrap(d[:, 2])
         e = np.abs(d).max(-1)

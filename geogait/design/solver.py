@@ -19,7 +19,9 @@ from scipy.optimize import minimize
 from geogait._arrays import as_last
 from geogait.gaits.pairs import unwind
 
-__all__ = ['null_step', 'effort', 'residual', 'solve_sqp', 'solve_slsqp', 'SOLVE_TOL']
+__all__ = [
+    "null_step", "effort", "residual", "solve_sqp", "solve_slsqp", "SOLVE_TOL"
+]
 
 #: A target counts as reached when every component of the residual is below this.
 SOLVE_TOL = 1e-12
@@ -46,7 +48,7 @@ def null_step(J, r):
     """Least-norm correction ``d_p = -J^+ r`` and the unit null vector ``n`` of a 3 x 4 ``J``.
 
     Plain floats for speed.  Returns None when ``J`` has rank below 3 (then see
-    :func:`_null_step_svd`).  Uses the cofactors of ``J J^T`` and, for ``n``, the signed
+    :func:`null_step_svd`).  Uses the cofactors of ``J J^T`` and, for ``n``, the signed
     3 x 3 minors of ``J`` (Cauchy-Binet: ``|n|^2 = det(J J^T)``).
     """
     (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3) = J
@@ -77,7 +79,7 @@ def null_step(J, r):
 
 
 def null_step_svd(J, r):
-    """:func:`_null_step` for any rank, by SVD: ``d_p (4,)`` and an orthonormal null basis ``(4, k)``."""
+    """:func:`null_step` for any rank, by SVD: ``d_p (4,)`` and an orthonormal null basis ``(4, k)``."""
     U, S, Vt = np.linalg.svd(np.asarray(J, float))
     rank = int(np.sum(S > max(S[0], 1e-300) * 1e-9))
     dp = -Vt[:rank].T @ ((U[:, :rank].T @ np.asarray(r, float)) / S[:rank])
@@ -242,7 +244,7 @@ def solve_slsqp(model, zt, starts, tol=SOLVE_TOL):
     """The least-effort solver's fallback, for families of more than one dimension (the pace,
     whose rotation row of ``dz/du`` vanishes): ``scipy.optimize.minimize(method="SLSQP")`` of
     ``|u|^2`` subject to the rows of ``z(u) = zt`` that depend on ``u``, then Gauss-Newton
-    least-norm corrections until the residual is below ``tol``.  Results as :func:`_solve`."""
+    least-norm corrections until the residual is below ``tol``.  Results as :func:`solve_sqp`."""
     out = []
     for u0 in starts:
         z0, J0 = model.jacobian1(u0)

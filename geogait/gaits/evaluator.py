@@ -6,14 +6,15 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from geogait.mechanics import se2
 from geogait.gaits.pairs import SIGMA, T0, broadcast_inputs, check_inputs, resolve_gait
 from geogait.gaits.subgaits import subgait_displacement
 
-__all__ = ['CycleEvaluator', 'cycle_displacement', 'subgait_pair']
+__all__ = [
+    "CycleEvaluator", "cycle_displacement", "subgait_pair"
+]
 
 class CycleEvaluator:
     """The exact per-cycle displacement of one resolved two-beat gait (the fast evaluator).
@@ -61,8 +62,8 @@ def cycle_displacement(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=N
                        tpi=T0[1], sigma=SIGMA, alpha_star=None, allow_out_of_range=False):
     """Per-cycle displacements ``z = z_a * z_b`` of many two-beat gaits at once (fast evaluator).
 
-    Vectorised and exact: :func:`subgait_displacement` for each pair, then the group
-    product (conventions C7).  For the two factors call :func:`subgait_displacement`.
+    Vectorised and exact: :func:`~geogait.gaits.subgaits.subgait_displacement` for each pair, then the group
+    product (conventions C7).  For the two factors call :func:`~geogait.gaits.subgaits.subgait_displacement`.
 
     Parameters
     ----------
@@ -73,7 +74,7 @@ def cycle_displacement(name="trot", u1a=1.0, u1b=1.0, u2a=0.0, u2b=0.0, system=N
         The rigid quadruped by default.
     t0, tpi, sigma : float
     alpha_star : pair of arrays shaped (2,), optional
-        Reference shapes; :func:`default_reference` by default.
+        Reference shapes; :func:`~geogait.gaits.pairs.default_reference` by default.
     allow_out_of_range : bool
 
     Returns

@@ -1,15 +1,8 @@
-r"""Displacement fields over the input subspaces and the paper's control families (Sec. IV).
+r"""Displacement fields over the input subspaces, direction gains and anisotropy (Sec. IV).
 
-* :func:`scaling_field` -- net displacement per cycle over ``(u1_a, u1_b)`` with fixed
-  slides (Fig. 6a);
-* :func:`sliding_field` -- over ``(u2_a, u2_b)`` with fixed scalings (Fig. 6d, 6e);
-* :func:`direction_gains` -- circular gains ``a (cos delta, sin delta)``, paper eq. 15 (Fig. 6c);
-* :func:`labelled_gaits` / :func:`load_gaits` -- the paper's labelled gaits 1-15 from
-  ``data/gaits.json`` (the speed-control gaits of Fig. 6b are labels 1-3);
-  :func:`labelled_run` runs them in sequence (labels 4-15: the Fig. 6f run).
-
-All fields use the exact fast evaluator of :mod:`geogait.gaits.subgaits`
-(:func:`~geogait.gaits.evaluator.cycle_displacement`).
+:func:`scaling_field` (Fig. 6a) and :func:`sliding_field` (Fig. 6d, 6e) on the exact
+evaluator (:func:`~geogait.gaits.evaluator.cycle_displacement`; separably, by
+:func:`separable_field`, where it can); :func:`direction_gains`, paper eq. 15 (Fig. 6c).
 
 >>> f = scaling_field(grid=5)
 >>> f.z.shape, float(np.abs(f.z[..., 2]).max()) < 1e-10
@@ -29,7 +22,11 @@ from geogait.gaits.evaluator import cycle_displacement, subgait_pair
 from geogait.gaits.model import fiducial_model
 from geogait.gaits.pairs import unwind
 
-__all__ = ['Field', 'input_grid', 'scaling_field', 'sliding_field', 'separable_field', 'direction_gains', 'anisotropy', 'diagonal_profile', 'fit_circle', 'MAX_GRID', 'MAX_DIRECTIONS', 'COLLINEAR_RTOL']
+__all__ = [
+    "Field", "input_grid", "scaling_field", "sliding_field", "separable_field",
+    "direction_gains", "anisotropy", "diagonal_profile", "fit_circle", "MAX_GRID",
+    "MAX_DIRECTIONS", "COLLINEAR_RTOL"
+]
 
 #: :func:`fit_circle` calls points collinear when the smallest singular value of its
 #: least-squares matrix is below this fraction of the largest.

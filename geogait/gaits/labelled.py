@@ -14,13 +14,15 @@ import math
 import os
 from pathlib import Path
 
-
 from geogait._arrays import as_count
 from geogait.errors import DataFileError, ShapeInputError, UnknownNameError
 from geogait.gaits.pairs import GAIT_PAIRS
 from geogait.gaits.twobeat import TwoBeatGait, composite
 
-__all__ = ['DATA_DIR', 'GAITS_SCHEMA', 'GAITS_VERSION', 'MAX_LABELLED_CYCLES', 'load_gaits', 'labelled_gaits', 'gait_from_record', 'labelled_run']
+__all__ = [
+    "DATA_DIR", "GAITS_SCHEMA", "GAITS_VERSION", "MAX_LABELLED_CYCLES", "load_gaits",
+    "labelled_gaits", "gait_from_record", "labelled_run"
+]
 
 #: The repository's data folder, ``<repo>/data`` (``data/gaits.json`` lives there).
 #:

@@ -29,7 +29,10 @@ except ImportError:  # pragma: no cover - another scipy: the public call does th
 from geogait.gaits.evaluator import CycleEvaluator
 from geogait.gaits.pairs import SIGMA, T0, unwind
 
-__all__ = ['GaitModel', 'compose_jacobian', 'compose_jacobian1', 'check_u', 'fiducial_model', 'INPUT_NAMES']
+__all__ = [
+    "GaitModel", "compose_jacobian", "compose_jacobian1", "check_u", "fiducial_model",
+    "INPUT_NAMES"
+]
 
 INPUT_NAMES = ("u1_a", "u1_b", "u2_a", "u2_b")
 
@@ -183,36 +186,16 @@ def compose_jacobian1(za, ja, zb, jb):
 class GaitModel(CycleEvaluator):
     r"""Exact per-cycle displacement ``z(u)`` of a two-beat gait and its Jacobian ``dz/du``.
 
-    Parameters
-    ----------
-    gait : {"trot", "bound", "pace"}
-    system : System, optional
-        The rigid quadruped by default.
-    t0, tpi, sigma : float
-        Path lengths and slide unit (paper eqs. 13-14).
-    alpha_star : pair of arrays shaped (2,), optional
-        Reference shapes; the library's defaults (:data:`geogait.gaits.pairs.REFERENCE_NEAR`).
-
-    Raises
-    ------
-    UnknownNameError
-        For an unknown gait.
-    SwingLimitError
-        If some inputs in ``[-1, 1]^4`` would leave the swing window.
+    Parameters and errors as :class:`~geogait.gaits.evaluator.CycleEvaluator`; also a
+    :class:`~geogait.errors.SwingLimitError` if some inputs in ``[-1, 1]^4`` would leave the
+    swing window.
 
     Notes
     -----
-    Subgait ``k`` stands from :math:`\alpha_0 = c_k(s_0)` to :math:`\alpha_\pi = c_k(s_\pi)`
-    on the level curve :math:`c_k` through :math:`\alpha_*`, with
-    :math:`s_0 = u_1 t_0 + \sigma u_2` and :math:`s_\pi = -u_1 t_\pi + \sigma u_2`
-    (paper eqs. 10, 13, 14), and displaces the body by :math:`z_k = K(s_0) K(s_\pi)^{-1}`.  With
-    :math:`K = (m, \psi)`:
-    :math:`\theta = \psi(s_0) - \psi(s_\pi)`, :math:`z_{xy} = m(s_0) - R(\theta) m(s_\pi)`,
-    :math:`\partial_{s_0} z = (m'(s_0) - \psi'(s_0) J R(\theta) m(s_\pi), \psi'(s_0))`,
-    :math:`\partial_{s_\pi} z = (\psi'(s_\pi) J R(\theta) m(s_\pi) - R(\theta) m'(s_\pi),
-    -\psi'(s_\pi))`, with :math:`J = [[0, -1], [1, 0]]`; the cycle composes the two
-    (:func:`compose_jacobian`).  :meth:`displacement` of many inputs is the library's fast
-    evaluator :func:`geogait.gaits.evaluator.cycle_displacement`; :meth:`jacobian1` evaluates the same
+    Subgait ``k`` displaces the body by :math:`z_k = K(s_0) K(s_\pi)^{-1}`, ``K`` the
+    pinned-feet frame; its derivatives along the level curve give the Jacobian in closed form
+    (:doc:`/api_planning`).  :meth:`displacement` is the exact evaluator
+    (:class:`~geogait.gaits.evaluator.CycleEvaluator`); :meth:`jacobian1` evaluates the same
     level curves and holonomy for one input in plain floats, to about 1e-15 of it.
 
     Examples

@@ -19,7 +19,11 @@ from geogait._arrays import as_float, as_last
 from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError
 from geogait.mechanics.systems import rigid_quadruped
 
-__all__ = ['GAIT_PAIRS', 'SIGMA', 'T0', 'REFERENCE_NEAR', 'GaitParts', 'check_gait', 'resolve_gait', 'default_reference', 'check_inputs', 'stance_arc', 'broadcast_inputs', 'check_stance', 'unwind', 'wrap_mod']
+__all__ = [
+    "GAIT_PAIRS", "SIGMA", "T0", "REFERENCE_NEAR", "GaitParts", "check_gait", "resolve_gait",
+    "default_reference", "check_inputs", "stance_arc", "broadcast_inputs", "check_stance",
+    "unwind", "wrap_mod"
+]
 
 #: The stance pairs of each two-beat gait, first and second (conventions C3).
 GAIT_PAIRS = {"trot": ((1, 3), (2, 4)), "bound": ((1, 2), (3, 4)), "pace": ((2, 3), (1, 4))}
@@ -27,24 +31,9 @@ GAIT_PAIRS = {"trot": ((1, 3), (2, 4)), "bound": ((1, 2), (3, 4)), "pace": ((2, 
 SIGMA = 0.4
 #: The fiducial path lengths ``(t0, tpi)``.
 T0 = (0.8, 0.8)
-#: Default reference shapes of each gait's two pairs (the paper fixes only the trot's).
-#: ``("zero_theta", start, level_of)``: the theta-panel zero nearest ``start`` on a level set
-#: of F, the level through ``level_of`` (through ``start`` when None), found by
-#: :func:`geogait.mechanics.flows.reference_point` (every gait's pairs use this rule).
-#:
-#: * trot: the origin of each ``B_ij`` (on the zero contour, as in the paper).
-#: * bound: the origin is the singular maximum of F, so we choose the level through
-#:   ``(-0.5, -0.5)`` for S12 (its mirror image ``(0.5, 0.5)`` for S34), so that
-#:   ``u1 = (1, 1)`` bounds forward.  The search starts at ``(-0.8, -0.2)``
-#:   (``(0.8, 0.2)``), off the theta-panel's zero set, walks that level curve and brackets
-#:   the zeros; the nearest one lies on the diagonal ``alpha_1 = alpha_2``, where the
-#:   swap symmetry of the pair puts it.
-#: * pace: inside the swing window the theta-panel of S23 and S14 vanishes on the
-#:   diagonal ``alpha_i = alpha_j`` (parallel legs: a parallelogram linkage, which only
-#:   translates).  That diagonal is the level ``F = 4`` through two saddles at the window's
-#:   corners, an open arc of length ``pi * sqrt(2)``; the finder returns the origin on it.
-#:   Each pace subgait then translates without turning, and ``u1 = (1, 1)`` paces
-#:   *backward* (``u1 = (-1, -1)`` forward).
+#: Default reference shapes of each gait's two pairs, ``("zero_theta", start, level_of)``: the
+#: theta-panel zero nearest ``start`` on the level of F through ``level_of`` (through ``start``
+#: when None), found by :func:`geogait.mechanics.flows.reference_point` (why: :doc:`/api_gaits`).
 REFERENCE_NEAR = {
     "trot": (("zero_theta", (0.0, 0.0), None), ("zero_theta", (0.0, 0.0), None)),
     "bound": (("zero_theta", (-0.8, -0.2), (-0.5, -0.5)),
@@ -179,7 +168,7 @@ def resolve_gait(name, system=None, alpha_star=None) -> GaitParts:
 
 
 def broadcast_inputs(*arrays):
-    """``np.broadcast_arrays`` raising :class:`ShapeInputError` when the shapes do not fit."""
+    """``np.broadcast_arrays`` raising :class:`~geogait.errors.ShapeInputError` when the shapes do not fit."""
     try:
         return np.broadcast_arrays(*arrays)
     except ValueError:

@@ -1,37 +1,16 @@
-r"""Subgaits with scaling and sliding inputs, and two-beat gaits (trot, bound, pace).
+r"""Subgaits with scaling and sliding inputs: stance ends, exact displacements, :class:`Subgait`.
 
-A **subgait** of the stance pair ``S_ij`` (paper eqs. 6, 10, 13, 14; conventions C6)
-is fixed by a reference shape :math:`\alpha_*`, path lengths ``(t0, tpi)``, a
-scaling input ``u1`` and a sliding input ``u2``.  With :math:`\Phi^s` the unit-speed
-flow along ``DeltaAlpha_F`` and the slide unit :math:`\sigma` (0.4),
-
-.. math::
-    \alpha_0 = \Phi^{u_1 t_0 + \sigma u_2}(\alpha_*), \qquad
-    \alpha_\pi = \Phi^{-u_1 t_\pi + \sigma u_2}(\alpha_*).
-
-The stance (phase ``tau`` in ``[0, pi]``, both feet pinned) follows the level set
-from ``alpha_0`` to ``alpha_pi``; the swing (``[pi, 2 pi]``, no contact, no body
-motion) retraces it.  Because each stance is holonomic, the subgait's displacement
-``z`` depends only on its two end shapes, and it is computed in closed form
-(:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
-
-A **two-beat gait** (trot ``S13 <-> S24``, bound ``S12 <-> S34``, pace
-``S23 <-> S14``) stands its first pair during ``[0, pi]`` and its second during
-``[pi, 2 pi]``.  Its net displacement per cycle is the group product
-``z = z_a * z_b``; N cycles give ``z^N`` (conventions C7).
-
-The fast evaluator works on arrays of inputs at once: :func:`stance_ends` gives the end
-shapes ``(alpha_0, alpha_pi)``, :func:`subgait_displacement` a subgait's ``z`` and
-:func:`cycle_displacement` a two-beat gait's ``z_a * z_b`` per cycle.
+A subgait of a stance pair stands from ``alpha_0`` to ``alpha_pi`` on the level curve through
+its reference shape (paper eqs. 6, 10, 13, 14; conventions C6; :doc:`/api_gaits`).
+:func:`stance_ends` and :func:`subgait_displacement` work on arrays of inputs at once.
 
 >>> import geogait as gg
->>> z = gg.TwoBeatGait("trot", u1=(1, 1)).net_displacement()
->>> bool(abs(z[0]) < 1e-10 and abs(z[2]) < 1e-10 and z[1] > 1.7)
+>>> z = subgait_displacement(gg.rigid_quadruped().stance(1, 3), [0.0, 0.0], 1.0, 0.0)
+>>> bool(z[1] > 0.8 and abs(z[2]) < 0.5)
 True
 """
 
 from __future__ import annotations
-
 
 import numpy as np
 
@@ -41,20 +20,22 @@ from geogait.mechanics.flows import flow, integrate_stance
 from geogait.tolerances import ROTATION_ZERO
 from geogait.gaits.pairs import SIGMA, T0, broadcast_inputs, check_inputs, check_stance, stance_arc
 
-__all__ = ['stance_ends', 'subgait_displacement', 'turning_radius', 'Subgait']
+__all__ = [
+    "stance_ends", "subgait_displacement", "turning_radius", "Subgait"
+]
 
 def stance_ends(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=SIGMA):
     r"""Stance end shapes :math:`(\alpha_0, \alpha_\pi)` of many subgaits of one pair (paper eqs. 13-14).
 
     Evaluates the level curve through ``alpha_star`` (solved once, cached on the stance)
-    at the end arc lengths :func:`stance_arc` of every subgait; no ODE solve per subgait.
+    at the end arc lengths :func:`~geogait.gaits.pairs.stance_arc` of every subgait; no ODE solve per subgait.
 
     Parameters
     ----------
     stance : StancePair
     alpha_star : array, shape (2,)
     u1, u2 : array, broadcastable shapes ``(...)``
-        Scaling and sliding inputs (not range-checked here; see :func:`check_inputs`).
+        Scaling and sliding inputs (not range-checked here; see :func:`~geogait.gaits.pairs.check_inputs`).
     t0, tpi, sigma : float
 
     Returns
@@ -91,22 +72,12 @@ def subgait_displacement(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=
     The stance ends of :func:`stance_ends`, then the closed-form holonomy
     (:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
 
-    Parameters
-    ----------
-    stance : StancePair
-    alpha_star : array, shape (2,)
-    u1, u2 : array, broadcastable shapes ``(...)``
-        Scaling and sliding inputs (not range-checked here; see :func:`check_inputs`).
-    t0, tpi, sigma : float
+    Parameters and errors as :func:`stance_ends`.
 
     Returns
     -------
     z : array, shape (..., 3)
         ``(x, y, theta)`` per subgait, in the body frame at the start of its stance.
-
-    Raises
-    ------
-    ShapeInputError, SwingLimitError
 
     Examples
     --------

@@ -17,7 +17,9 @@ from geogait.errors import InputRangeError, ShapeInputError
 from geogait.mechanics import se2
 from geogait.gaits.subgaits import Subgait
 
-__all__ = ['Trajectory', 'subgait_trajectory', 'check_samples', 'sample_trajectory', 'MAX_SAMPLES']
+__all__ = [
+    "Trajectory", "subgait_trajectory", "check_samples", "sample_trajectory", "MAX_SAMPLES"
+]
 
 #: Most samples a trajectory may hold (``cycles * n_per_cycle + 1``, summed over the steps
 #: of a composite): about 400 MB at its peak, so that a request for 10^9 cycles is refused

@@ -8,7 +8,6 @@ True
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from geogait._arrays import as_count, as_last, finite
@@ -18,7 +17,9 @@ from geogait.gaits.pairs import GAIT_PAIRS, SIGMA, T0, check_inputs, resolve_gai
 from geogait.gaits.subgaits import Subgait, turning_radius
 from geogait.gaits.trajectory import Trajectory, check_samples, sample_trajectory
 
-__all__ = ['TwoBeatGait', 'composite', 'gauss_legendre_phase', 'panel_integral', 'MAX_QUADRATURE']
+__all__ = [
+    "TwoBeatGait", "composite", "gauss_legendre_phase", "panel_integral", "MAX_QUADRATURE"
+]
 
 #: Most Gauss-Legendre points of :func:`gauss_legendre_phase` (its companion matrix is
 #: ``n x n``; 24-48 points already integrate the panels to 1e-10).
@@ -34,18 +35,8 @@ class TwoBeatGait:
     u1, u2 : pairs of float
         Scaling and sliding inputs of the first and second subgait, e.g.
         ``u1 = (u1_13, u1_24)`` for a trot.  Each in ``[-1, 1]``.
-    system : System, optional
-        The rigid quadruped by default; any :func:`~geogait.mechanics.systems.sprawled_quadruped`.
-    t0, tpi, sigma : float
-    alpha_star : pair of arrays shaped (2,), optional
-        Reference shapes; found automatically by default.
-    allow_out_of_range : bool
-
-    Raises
-    ------
-    UnknownNameError
-        For a gait name other than trot, bound or pace.
-    ShapeInputError, InputRangeError, SwingLimitError, SingularShapeError
+    system, t0, tpi, sigma, alpha_star, allow_out_of_range
+        As for :func:`~geogait.gaits.evaluator.cycle_displacement`.
 
     Examples
     --------
@@ -140,7 +131,7 @@ class TwoBeatGait:
         return float(turning_radius(self.net_displacement()))
 
     def trajectory(self, cycles: int = 1, n_per_cycle: int = 200, g0=None) -> Trajectory:
-        """Sample the body, shapes and contacts over ``cycles`` cycles; see :class:`Trajectory`."""
+        """Sample the body, shapes and contacts over ``cycles`` cycles; see :class:`~geogait.gaits.trajectory.Trajectory`."""
         parts = [(sg, p, k * np.pi) for k, (sg, p) in enumerate(zip(self.subgaits, self.pairs))]
         return sample_trajectory(parts, self.system, cycles, n_per_cycle, g0)
 
