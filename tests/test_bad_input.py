@@ -23,7 +23,7 @@ import geogait as gg
 from geogait.cli import main as cli
 from geogait.gaits import control
 from geogait.mechanics import flows
-from geogait.gaits import subgaits as gaits
+from geogait import gaits
 from geogait.mechanics import se2
 
 NAN, INF = float("nan"), float("inf")
