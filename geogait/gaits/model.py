@@ -21,7 +21,10 @@ from geogait._arrays import as_last
 from geogait.errors import InputRangeError
 from geogait.mechanics import se2
 
-try:  # scipy's own C evaluator behind BSpline.__call__ (scipy 1.15+), without its checks
+# scipy's own C evaluator behind BSpline.__call__ (scipy 1.15+), without its checks: the same
+# bits (tests/test_schedule.py), but the public call costs 32 us per _jac_lists against 20 us
+# (issue 17, measured), which the solver's inner loop pays at every step. Its one home is here.
+try:
     from scipy.interpolate._dierckx import evaluate_spline as _evaluate_spline
 except ImportError:  # pragma: no cover - another scipy: the public call does the same
     _evaluate_spline = None
