@@ -15,6 +15,7 @@ import pytest
 
 import geogait as gg
 from geogait.mechanics import walk as fc
+from geogait.mobility import evaluator
 from geogait.mobility import metrics as mb
 from geogait.gaits.subgaits import REFERENCE_NEAR
 
@@ -125,6 +126,15 @@ def test_fiducial_trot_is_a_pure_translation_at_equal_flow_times(trot):
 
 
 # ---------------------------------------------------------------- fiducial bound
+
+
+def test_grid_zoom_forward_is_the_smooth_searchs_pure_forward(trot):
+    # two searches of the fastest forward trot: grid and zoom on the exact walk here, SLSQP on
+    # the gait model's splines in design (its pure extreme keeps sideways and turn at 0)
+    from geogait.design import planning
+
+    ext = planning.reachable_extent("trot", samples=planning.reachable_set(n=5))
+    assert abs(ext["forward"]["pure"]["value"] - trot.forward) < 1e-9
 
 
 def test_fiducial_bound_speeds_match_the_library(bound):
@@ -330,9 +340,9 @@ def test_input_boxes_end_exactly_where_a_stance_path_leaves_the_window(t0, tpi):
     assert all(-0.7 < lo and hi < 0.7 for lo, hi in ev.windows)
     for k in range(2):
         for fixed in (-0.6, 0.0, 0.4):
-            for box, args in ((mb._box(ev.windows[k], t0, tpi, ev.sigma, u2=fixed),
+            for box, args in ((evaluator.feasible_box(ev.windows[k], t0, tpi, ev.sigma, u2=fixed),
                                lambda u: (u, fixed)),
-                              (mb._box(ev.windows[k], t0, tpi, ev.sigma, u1=fixed),
+                              (evaluator.feasible_box(ev.windows[k], t0, tpi, ev.sigma, u1=fixed),
                                lambda u: (fixed, u))):
                 u = np.linspace(-1, 1, 2001)
                 ok = ev.subgait(k, *args(u))[1]

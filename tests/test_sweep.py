@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
+from geogait.mobility import claim
 from geogait.mobility import metrics as mb
 from geogait.mobility import sweep as sw
 
@@ -137,7 +138,7 @@ def test_other_settings_use_another_cache_folder(tmp_path):
 
 def test_claim_check_on_the_sweep(two):
     doc = sw.load_result(two[1])
-    c = sw.hind_limb_claim(doc, "trot")
+    c = claim.hind_limb_claim(doc, "trot")
     assert c["cells"] == 8 and c["equal_legs_max_dev"] < 1e-9
     assert c["worst"]["limb_ratio"] == 2.0 and c["max_abs_dev"] > 0.5
     assert 0 < c["exponent"] < 1 and 0 < c["exponent_half"] < c["exponent"]

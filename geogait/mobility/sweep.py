@@ -1,33 +1,6 @@
-r"""A sweep of the mobility metrics over body geometry, run on Dask (issue 12).
+r"""The mobility metrics over a grid of bodies, on Dask: resumable, one deterministic file.
 
-The grid (:class:`Grid`) spans three body parameters of :class:`geogait.mobility.metrics.Body` and
-one or more gaits:
-
-* ``aspect`` -- hip spacing across the body over hip spacing along it;
-* ``hind_ratio`` -- hind over front leg length;
-* ``hip_angle`` -- how far each hip frame is turned towards its end of the body (radians).
-
-:func:`default_grid` is ``2^linspace(-1, 1, n)`` for the two ratios (``[0.5, 2]``, the fiducial
-1 in the middle for odd ``n``) and ``linspace(-pi/6, pi/6, n_angle)`` for the hip angle, for
-the trot and the bound; ``n = 41``, ``n_angle = 5`` by default.
-
-Every cell (one body, one gait) is one task: :func:`run_cell` computes
-:func:`geogait.mobility.metrics` and returns its values, or, when the library cannot build the
-gait for that body (no reference shape inside the window, a singular shape, ...), a failed
-cell with the named error's message; the sweep never stops on a failed cell.
-
-:func:`sweep` runs the tasks on ``dask.distributed``: a ``LocalCluster`` with one
-single-threaded worker process per core by default (``workers=K`` for another count), or the
-existing cluster at ``scheduler=ADDRESS``.  Each finished cell is written at once, atomically,
-as a small JSON file in a cache folder named by the sweep's key (a hash of the grid, the
-settings and the versions), so an interrupted sweep resumes without recomputing finished
-cells.  The result is one JSON file, assembled from the cell files in grid order and written
-atomically, with sorted keys, values rounded to 12 significant digits and no timestamps or
-worker names: the same sweep gives the same bytes on any number of workers.
-
-The LocalCluster starts its workers as new processes (``spawn``), so a script that calls
-:func:`sweep` needs the usual ``if __name__ == "__main__":`` guard.  Ctrl-C stops the sweep
-after saving the cells already finished; rerunning the same call computes only the rest.
+How cells, the cache and the result file work: the book's API page (Other bodies).
 
 >>> g = Grid(aspect=(1.0,), hind_ratio=(1.0, 1.5), hip_angle=(0.0,), gaits=("trot",))
 >>> g.shape, [c.name for c in g.cells()]
@@ -51,13 +24,14 @@ from pathlib import Path
 import numpy as np
 
 from geogait._io import atomic_write
-from geogait.errors import DataFileError, GeogaitError, InputRangeError, UnknownNameError
-from geogait.mobility.metrics import RADII, Body, check_settings, metrics
-from geogait.gaits.subgaits import GAIT_PAIRS
+from geogait.errors import DataFileError, GeogaitError, InputRangeError
+from geogait.mobility.body import RANGES, Body
+from geogait.mobility.evaluator import check_gait
+from geogait.mobility.metrics import RADII, check_settings, metrics, plain
 
 __all__ = [
     "Grid", "Cell", "SweepReport", "SchedulerError", "default_grid", "smoke_grid",
-    "DEFAULT_SETTINGS", "run_cell", "sweep", "load_result", "hind_limb_claim", "sweep_key",
+    "DEFAULT_SETTINGS", "run_cell", "sweep", "load_result", "sweep_key",
 ]
 
 SCHEMA, VERSION = "geogait.sweep", 1
@@ -100,7 +74,7 @@ def _axis(name, values, lo, hi, closed):
     ok = all(math.isfinite(x) and ((lo <= x <= hi) if closed else (lo < x < hi)) for x in v)
     if not ok:
         raise InputRangeError(
-            f"grid axis {name} has a value outside the body's range {Body._RANGES[name][2]}; "
+            f"grid axis {name} has a value outside the body's range {RANGES[name][2]}; "
             f"got {v}"
         )
     if any(b <= a for a, b in zip(v, v[1:])):
@@ -126,15 +100,12 @@ class Grid:
 
     def __post_init__(self):
         for name in ("aspect", "hind_ratio", "hip_angle"):
-            lo, hi, _ = Body._RANGES[name]
+            lo, hi, _ = RANGES[name]
             object.__setattr__(self, name, _axis(name, getattr(self, name), lo, hi,
                                                  name != "hip_angle"))
         gaits = tuple(self.gaits) if not isinstance(self.gaits, str) else (self.gaits,)
-        bad = [g for g in gaits if g not in GAIT_PAIRS]
-        if bad:
-            raise UnknownNameError(
-                f"unknown gait {bad[0]!r} in the grid; choose from {', '.join(sorted(GAIT_PAIRS))}"
-            )
+        for g in gaits:
+            check_gait(g, " in the grid")
         if not gaits or len(set(gaits)) != len(gaits):
             raise InputRangeError(f"grid gaits must be one or more distinct names; got {self.gaits!r}")
         object.__setattr__(self, "gaits", gaits)
@@ -179,13 +150,6 @@ def smoke_grid() -> Grid:
     return default_grid(3, 2)
 
 
-def _plain(v):
-    """Floats and nested lists of a metric value, as JSON-ready Python objects."""
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    return float(v)
-
-
 def run_cell(gait: str, aspect: float, hind_ratio: float, hip_angle: float, settings=None) -> dict:
     """Metrics of one sweep cell, or the reason it failed.
 
@@ -217,8 +181,8 @@ def run_cell(gait: str, aspect: float, hind_ratio: float, hip_angle: float, sett
                 "cpu_s": time.process_time() - t}
     for k in ("gait", "method"):
         m.pop(k)
-    return {"status": "ok", "metrics": {k: _plain(v) for k, v in m.items()},
-            "cpu_s": time.process_time() - t}
+    values = {k: plain(v, strict=False, floats=True) for k, v in m.items()}
+    return {"status": "ok", "metrics": values, "cpu_s": time.process_time() - t}
 
 
 def _versions() -> dict:
@@ -316,18 +280,7 @@ def _read_cell(path: Path, key: str, cell: Cell) -> dict:
 def _write_cell(path: Path, key: str, cell: Cell, result: dict) -> None:
     doc = {"schema": CELL_SCHEMA, "version": VERSION, "key": key,
            "cell": [cell.gait, *cell.index], "body": list(cell.body), "result": result}
-    atomic_write(path, lambda f: f.write(_canonical(_finite_json(doc))))
-
-
-def _finite_json(v):
-    """Replace non-finite floats: NaN -> None, +-inf -> "inf" / "-inf" (strict JSON)."""
-    if isinstance(v, dict):
-        return {k: _finite_json(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_finite_json(x) for x in v]
-    if isinstance(v, float) and not math.isfinite(v):
-        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
-    return v
+    atomic_write(path, lambda f: f.write(_canonical(plain(doc))))
 
 
 def _round(v):
@@ -374,7 +327,7 @@ def _nones(template):
 
 
 def _write_result(path: Path, doc: dict) -> None:
-    body = json.dumps(_finite_json(doc), sort_keys=True, separators=(",", ":"))
+    body = json.dumps(plain(doc), sort_keys=True, separators=(",", ":"))
     atomic_write(path, lambda f: f.write(body.encode() + b"\n"))
 
 
@@ -496,7 +449,7 @@ def _compute(todo, settings, key, folder, results, workers, scheduler, progress,
                   file=sys.stderr) as bar:
             for f in as_completed(futures):
                 c = by_key[f.key]
-                r = _finite_json(f.result())
+                r = plain(f.result())
                 _write_cell(folder / f"{c.name}.json", key, c, r)
                 results[c.name] = r
                 done += 1
@@ -543,60 +496,3 @@ def load_result(path) -> dict:
         g["metrics"] = {k: np.array(v, dtype=float) for k, v in g["metrics"].items()}
         g["ok"] = np.array(g["status"]) == "ok"
     return doc
-
-
-def hind_limb_claim(doc: dict, gait: str = "trot") -> dict:
-    r"""Test the paper's claim on longer hind limbs over a loaded sweep result.
-
-    The claim (Sec. V): the scaling input should scale ``(t0, tpi)`` by the front-to-hind
-    limb-length ratio to keep a pure translation.  For each cell the needed ratio is
-    ``pure_ratio`` of the first subgait (``t0 / tpi`` with zero rotation at ``u1 = 1``, for the
-    trot S13: front-right and rear-left legs), and the claim's value is the pair's
-    ``limb_ratio = L_hind / L_front``.
-
-    Returns
-    -------
-    dict
-        ``cells`` (cells with a needed ratio), ``max_abs_dev`` and ``max_rel_dev`` of the
-        needed ratio from the limb ratio and where (``worst``: aspect, hind ratio, hip
-        angle), ``equal_legs_max_dev`` (largest ``|needed - 1|`` at equal legs),
-        ``exponent`` / ``exponent_half`` (least-squares ``beta`` of
-        ``needed = limb_ratio^beta`` at full and half stride; the claim is ``beta = 1``),
-        ``by_hind_ratio`` (per hind ratio: the range of the needed ratio over the other
-        axes), ``theta_equal_max`` / ``theta_claim_max`` (largest subgait rotation per cycle
-        with ``t0 = tpi`` and with the claim's ``tpi``).
-    """
-    g = doc["gaits"][gait]
-    m = g["metrics"]
-    need, half = m["pure_ratio"][..., 0], m["pure_ratio_half"][..., 0]
-    limb = m["limb_ratio"][..., 0]
-    ok = np.isfinite(need) & np.isfinite(limb)
-    axes = [np.asarray(doc["grid"][k]) for k in ("aspect", "hind_ratio", "hip_angle")]
-    out = {"gait": gait, "cells": int(ok.sum())}
-    if not ok.any():
-        return out
-    dev = np.where(ok, np.abs(need - limb), -np.inf)
-    w = np.unravel_index(int(np.argmax(dev)), dev.shape)
-    out.update(
-        max_abs_dev=float(dev[w]), max_rel_dev=float(np.max(np.where(ok, dev / limb, -np.inf))),
-        worst={"aspect": float(axes[0][w[0]]), "hind_ratio": float(axes[1][w[1]]),
-               "hip_angle": float(axes[2][w[2]]), "needed": float(need[w]),
-               "limb_ratio": float(limb[w])},
-    )
-    eq = ok & np.isclose(limb, 1.0, rtol=0, atol=1e-12)
-    out["equal_legs_max_dev"] = float(np.max(np.abs(need[eq] - 1))) if eq.any() else math.nan
-    for name, r in (("exponent", need), ("exponent_half", half)):
-        sel = ok & np.isfinite(r) & ~eq
-        x, y = np.log(limb[sel]), np.log(r[sel])
-        out[name] = float((x @ y) / (x @ x)) if sel.any() else math.nan
-    rows = []
-    for j, h in enumerate(axes[1]):
-        v = need[:, j, :][ok[:, j, :]]
-        if v.size:
-            rows.append({"hind_ratio": float(h), "needed_min": float(v.min()),
-                         "needed_max": float(v.max())})
-    out["by_hind_ratio"] = rows
-    for name in ("theta_equal", "theta_claim"):
-        v = np.abs(m[name][..., 0])[ok]
-        out[f"{name}_max"] = float(np.nanmax(v)) if v.size else math.nan
-    return out
