@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import geogait as gg
-from geogait.audit import emulation as audit
+from geogait import audit
 from geogait.gaits import control
 from geogait.mechanics import se2
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait.audit import emulation as audit
+from geogait import audit
 from geogait.book import tools as booktools
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait.audit import emulation as audit
+from geogait import audit
 from geogait.cli import common
 from geogait.cli import main as cli
 from geogait.gaits import control

@@ -811,7 +811,7 @@ def test_07_composite_end_differs_from_the_published_one(notebook_numbers):
 
 
 def test_08_audit_covers_every_published_reading(notebook_numbers):
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     n = chapter(notebook_numbers, "08_reproduction_audit")
     published = audit.load_published()
@@ -912,7 +912,7 @@ def test_08_slide_curve_symmetries(notebook_numbers):
 
 
 def test_08_unexplained_numbers_are_those_off_by_more_than_the_last_digit(notebook_numbers):
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     n = chapter(notebook_numbers, "08_reproduction_audit")
     missed = n["unexplained"]

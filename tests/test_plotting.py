@@ -191,7 +191,7 @@ def test_trajectory_snapshots_fade_in_order():
 
 
 def test_cycle_end_paths_draw_the_given_positions_and_the_point():
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     runs = {b: audit.gait_sequence([5, 11], b) for b in ("exact", "emulated")}
     ax = Figure().subplots()

@@ -103,7 +103,7 @@ def test_no_tracked_file_names_a_path_outside_the_repository(path):
 
 def test_the_published_readings_are_project_data_with_their_provenance():
     """The audit's default readings are tracked data, each entry saying where it comes from."""
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     assert audit.PUBLISHED_PATH.resolve().parent == ROOT / "data"
     assert "data/published_values.json" in {

@@ -1,46 +1,6 @@
-r"""Reproduction audit: the reference implementation's bookkeeping, emulated, against the paper.
+r"""The authors' bookkeeping of one subgait (conventions C8), emulated on exact integration.
 
-The published numbers of the paper (read from the authors' saved MATLAB outputs,
-``data/published_values.json``) are not exact SE(2) results: the authors'
-code computed a subgait's displacement with its own bookkeeping (the book's conventions, C8).
-This module emulates that bookkeeping on top of the library's exact integration, so that
-each published reading can be set beside three numbers:
-
-* **emulated** -- the authors' bookkeeping, with the stance integrated exactly (the
-  library's level curves, DOP853 at ``rtol = atol = 1e-12``, and the closed-form
-  holonomy of :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`);
-* **emulated at default tolerances** -- the same bookkeeping with every ODE solved by
-  RK45 at MATLAB ode45's defaults (``RelTol = 1e-3``, ``AbsTol = 1e-6``,
-  ``MaxStep = 0.1 |t_f - t_0|``);
-* **exact** -- the library's own result for the same stance paths (group products,
-  :class:`~geogait.gaits.subgaits.TwoBeatGait`).
-
-The recipe (conventions C8).  Let :math:`V = d\,\Delta\alpha_F` with ``d = -1`` for
-the forward trot's subgaits, ``t = (t0, tpi) = (0.8, 0.8)``, and let the body start at the
-identity at the start of one *full* stance path.
-
-* *scaling* ``u1``: the full path starts at :math:`\Phi_V^{-t_0}(\alpha_*)` and lasts
-  ``t0 + tpi``; the window of flow time ``|u1| (t0 + tpi)`` centred on it is stored as the
-  **world-frame difference** ``g(s_b) - g(s_a)`` of the body poses at its ends (not
-  ``g(s_a)^-1 g(s_b)``), and negated componentwise for ``u1 < 0``;
-* *sliding* ``u2`` (at ``|u1| = 1``): the full path starts at
-  :math:`\Phi_V^{-1.5 t_0}(\alpha_*)` and lasts ``1.5 (t0 + tpi)``; the window starts at flow
-  time ``(1 - u2) t0 / 2`` and lasts ``t0 + tpi``; stored as the world-frame difference;
-* *composition*: per cycle ``z = z13 * z24``, ``N`` cycles ``z^N``, a sequence of gaits by
-  the group product of the cycle results (:func:`gait_sequence`).
-
-The world-frame difference is the exact displacement rotated by the body's heading at the
-window start: same rotation, same length of translation, another direction.  So it is
-exact exactly when the window starts where the body is at the identity (``u1 = +-1`` on a
-scaling path, ``u2 = +1`` on a sliding path).
-
-The labelled gaits of ``data/gaits.json`` are stored in the library's convention.  For
-the lateral gaits (``u1_13 = -1``, gaits 10-15) the authors reversed S13's flow (``d = +1``)
-instead of negating ``u1_13``, which flips the sign of ``u2_13`` (conventions C7);
-:func:`emulated_inputs` maps a record to the authors' inputs, :func:`library_inputs` back.
-
-:func:`audit_entries` compares every published reading with all three numbers and states a
-verdict computed from them.  No matplotlib, no rerun.
+The recipe, its three numbers and why they differ: the book's API page (Audit and scenarios).
 
 >>> import geogait as gg
 >>> s13 = gg.rigid_quadruped().stance(1, 3)
@@ -53,61 +13,20 @@ array([[ 0.3364, -0.8086, -0.0988],
 from __future__ import annotations
 
 import functools
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from geogait.mechanics import se2
 from geogait._arrays import as_last, finite
-from geogait.gaits.control import DATA_DIR, labelled_gaits
-from geogait.errors import DataFileError, InputRangeError, ShapeInputError, UnknownNameError
-from geogait.gaits.subgaits import (
-    T0,
-    TwoBeatGait,
-    default_reference,
-    stance_ends,
-    subgait_displacement,
-    turning_radius,
-)
-from geogait.gaits.subgaits import GAIT_PAIRS
-from geogait.mechanics.systems import rigid_quadruped
+from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError
+from geogait.gaits.subgaits import T0
 
 __all__ = [
-    "ODE45_RTOL",
-    "ODE45_ATOL",
-    "ODE45_MAX_STEP_FRACTION",
-    "AGREEMENT",
-    "PUBLISHED_PATH",
-    "PROVENANCE_KEYS",
-    "FullStance",
-    "full_stance",
-    "stance_window",
-    "EmulatedSubgait",
-    "emulated_subgait",
-    "emulated_scaling_displacement",
-    "emulated_sliding_displacement",
-    "library_inputs",
-    "emulated_inputs",
-    "emulated_subgait_displacements",
-    "emulated_cycle_displacement",
-    "sum_cycle_displacement",
-    "exact_cycle_displacement",
-    "labelled_cycle_displacement",
-    "GaitSequence",
-    "gait_sequence",
-    "speed_control_run",
-    "steering_composite_run",
-    "turning_radii",
-    "labelled_gait_comparison",
-    "SlideCurves",
-    "slide_curves",
-    "load_published",
-    "last_digit",
-    "verdict",
-    "audit_entries",
+    "ODE45_RTOL", "ODE45_ATOL", "ODE45_MAX_STEP_FRACTION", "RECIPES", "FullStance",
+    "full_stance", "stance_window", "EmulatedSubgait", "emulated_subgait",
+    "emulated_scaling_displacement", "emulated_sliding_displacement", "library_inputs",
+    "emulated_inputs", "reference_shape", "check_unit",
 ]
 
 #: MATLAB ode45 default relative tolerance (``RelTol``).
@@ -116,17 +35,8 @@ ODE45_RTOL = 1e-3
 ODE45_ATOL = 1e-6
 #: MATLAB ode45 default ``MaxStep`` as a fraction of the integration interval.
 ODE45_MAX_STEP_FRACTION = 0.1
-#: Agreement asked of the emulation (issue 9): within 0.01 of each reading.
-AGREEMENT = 0.01
-#: ``<repo>/data/published_values.json``, the published readings with their provenance.
-#:
-#: :meta hide-value:
-PUBLISHED_PATH = DATA_DIR / "published_values.json"
-#: Optional provenance keys of a published reading (strings when present; the project's own
-#: file gives all three for every entry).
-PROVENANCE_KEYS = ("paper_figure", "script_figure", "how_read")
+#: The authors' two recipes: the scaling and the sliding full stance path.
 RECIPES = ("scaling", "sliding")
-BOOKKEEPINGS = ("exact", "emulated", "sum")
 #: The path lengths ``(t0, tpi)`` of the authors' code (the fiducial).
 _T0, _TPI = T0
 
@@ -168,7 +78,8 @@ def _check_recipe(recipe) -> str:
     return recipe
 
 
-def _check_unit(name, u) -> np.ndarray:
+def check_unit(name, u) -> np.ndarray:
+    """``u`` as a float array, or :class:`~geogait.errors.InputRangeError` outside [-1, 1]."""
     u = np.asarray(finite(u, name), float)
     if np.any(np.abs(u) > 1.0):
         bad = u[np.abs(u) > 1.0].flat[0]
@@ -270,7 +181,7 @@ def full_stance(stance, recipe="scaling", d=-1, alpha_star=None, t0=_T0, tpi=_TP
     """
     recipe, d = _check_recipe(recipe), _check_d(d)
     t0, tpi = float(finite(t0, "t0")), float(finite(tpi, "tpi"))
-    a_star = (_reference_point(stance) if alpha_star is None
+    a_star = (reference_shape(stance) if alpha_star is None
               else as_last(alpha_star, 2, "alpha_star"))
     if a_star.shape != (2,):
         raise ShapeInputError(f"alpha_star must be one shape, shaped (2,); got {a_star.shape}")
@@ -278,8 +189,9 @@ def full_stance(stance, recipe="scaling", d=-1, alpha_star=None, t0=_T0, tpi=_TP
 
 
 @functools.lru_cache(maxsize=None)
-def _reference_point(stance):
-    """The stance's default reference shape, found once per stance pair."""
+def reference_shape(stance):
+    """The stance's default reference shape, found once per stance pair (cached)."""
+    # issue17: adopt the cached StancePair.reference_point
     return stance.reference_point()
 
 
@@ -346,7 +258,7 @@ def stance_window(recipe, u, t0=_T0, tpi=_TPI):
     >>> [w.round(12) for w in stance_window("sliding", [1.0, -1.0])]   # the full path: 2.4
     [array([0. , 0.8]), array([1.6, 2.4])]
     """
-    u = _check_unit("u", u)
+    u = check_unit("u", u)
     if _check_recipe(recipe) == "scaling":
         mid, half = 0.5 * (t0 + tpi), 0.5 * np.abs(u) * (t0 + tpi)
         return np.asarray(mid - half), np.asarray(mid + half)
@@ -409,7 +321,7 @@ def emulated_subgait(stance, recipe, u, d=-1, *, alpha_star=None, t0=_T0, tpi=_T
     >>> e.alpha_start.round(4) + 0.0        # published: (-0.0422, 1.11)
     array([-0.0422,  1.1105])
     """
-    u = _check_unit("u2" if recipe == "sliding" else "u1", u)
+    u = check_unit("u2" if recipe == "sliding" else "u1", u)
     path = full_stance(stance, recipe, d, alpha_star, t0, tpi, tol)
     s_a, s_b = stance_window(recipe, u, t0, tpi)
     a_a, g_a = path.shape_and_pose(s_a)
@@ -526,498 +438,3 @@ def emulated_inputs(rec: dict) -> tuple:
         else:
             out.append(("scaling", u1, -1))
     return tuple(out)
-
-
-def _gait_parts(rec, system):
-    name = rec.get("gait", "trot")
-    if name not in GAIT_PAIRS:
-        raise UnknownNameError(f"unknown gait {name!r} in record {rec!r}; choose one of "
-                              f"{sorted(GAIT_PAIRS)}")
-    system = rigid_quadruped() if system is None else system
-    stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
-    return system, stances, default_reference(name, stances)
-
-
-def emulated_subgait_displacements(rec: dict, tol="exact", system=None) -> np.ndarray:
-    """Both subgaits' stored displacements of a labelled gait, shape ``(2, 3)``.
-
-    >>> rec = labelled_gaits([6])[0]
-    >>> emulated_subgait_displacements(rec).round(4) + 0.0
-    array([[-0.3477,  0.725 , -0.1911],
-           [ 0.3477,  0.725 , -0.1911]])
-    """
-    _, stances, stars = _gait_parts(rec, system)
-    return np.stack([emulated_subgait(st, recipe, u, d, alpha_star=a, tol=tol).z
-                     for st, a, (recipe, u, d) in zip(stances, stars, emulated_inputs(rec))])
-
-
-def emulated_cycle_displacement(rec: dict, tol="exact", system=None) -> np.ndarray:
-    """The authors' per-cycle displacement ``z13 * z24`` of a labelled gait, shape ``(3,)``.
-
-    >>> rec = labelled_gaits([1])[0]
-    >>> emulated_cycle_displacement(rec).round(5) + 0.0    # exact: 0.22568
-    array([0.     , 0.22386, 0.     ])
-    """
-    za, zb = emulated_subgait_displacements(rec, tol, system)
-    return se2.compose(za, zb)
-
-
-def _exact_gait(rec, system):
-    return TwoBeatGait(rec.get("gait", "trot"), u1=rec["u1"], u2=rec["u2"], system=system)
-
-
-def exact_cycle_displacement(rec: dict, system=None) -> np.ndarray:
-    """The library's exact per-cycle displacement of a labelled gait, shape ``(3,)``."""
-    return _exact_gait(rec, system).net_displacement()
-
-
-def sum_cycle_displacement(rec: dict, system=None) -> np.ndarray:
-    """Eq. 11 read literally: the sum ``z13 + z24`` of the exact subgaits, shape ``(3,)``."""
-    return _exact_gait(rec, system).sum_approximation()
-
-
-def labelled_cycle_displacement(rec: dict, bookkeeping="emulated", tol="exact", system=None):
-    """Per-cycle displacement ``(3,)`` of a labelled gait under one bookkeeping.
-
-    Parameters
-    ----------
-    rec : dict
-    bookkeeping : {"exact", "emulated", "sum"}
-        The library's group product, the authors' recipe, or paper eq. 11's sum of the exact
-        subgait displacements.
-    tol : "exact", "ode45" or (rtol, atol)
-        Used by ``"emulated"`` only.
-    """
-    if bookkeeping == "emulated":
-        return emulated_cycle_displacement(rec, tol, system)
-    if bookkeeping == "exact":
-        return exact_cycle_displacement(rec, system)
-    if bookkeeping == "sum":
-        return sum_cycle_displacement(rec, system)
-    raise UnknownNameError(
-        f"unknown bookkeeping {bookkeeping!r}; choose one of {', '.join(BOOKKEEPINGS)}"
-    )
-
-
-@dataclass(frozen=True)
-class GaitSequence:
-    """Labelled gaits run in sequence, each for its cycles, sampled at the cycle ends.
-
-    Attributes
-    ----------
-    labels, cycles : tuples of int, length k
-    bookkeeping : str
-    per_cycle : array, shape (k, 3)
-        Each gait's per-cycle displacement.
-    poses : array, shape (n + 1, 3)
-        World body pose at the start and at the end of each of the ``n`` cycles; heading
-        unwrapped.
-    gait : array of int, shape (n + 1,)
-        Index (0..k-1) of the gait whose cycle ends at each pose (0 for the start).
-    gait_end : array, shape (k, 3)
-        Pose at the end of each gait.
-    """
-
-    labels: tuple
-    cycles: tuple
-    bookkeeping: str
-    per_cycle: np.ndarray
-    poses: np.ndarray
-    gait: np.ndarray
-    gait_end: np.ndarray
-
-    @property
-    def end(self) -> np.ndarray:
-        """Pose at the end of the sequence, shape ``(3,)``."""
-        return self.gait_end[-1]
-
-
-def gait_sequence(labels, bookkeeping="emulated", tol="exact", g0=None, path=None,
-                  system=None) -> GaitSequence:
-    """Run labelled gaits in sequence and sample the body at every cycle end.
-
-    Cycles and gaits are chained by the group product in every bookkeeping (``"sum"``
-    changes only the per-cycle displacement).
-
-    Parameters
-    ----------
-    labels : iterable of int
-    bookkeeping : {"exact", "emulated", "sum"}
-    tol : "exact", "ode45" or (rtol, atol)
-    g0 : array, shape (3,), optional
-    path : str or Path, optional
-        The labelled-gaits file (``data/gaits.json`` by default).
-
-    Examples
-    --------
-    >>> run = gait_sequence([1, 2, 3])
-    >>> run.poses.shape, run.gait_end[:, 1].round(3)       # published: 1.114, 5.41, 12.287
-    ((16, 3), array([ 1.119,  5.412, 12.291]))
-    """
-    recs = labelled_gaits(list(labels), path)
-    per = np.stack([labelled_cycle_displacement(r, bookkeeping, tol, system) for r in recs])
-    g = np.zeros(3) if g0 is None else as_last(g0, 3, "g0").astype(float)
-    poses, gait, ends = [g], [0], []
-    for k, (r, z) in enumerate(zip(recs, per)):
-        for _ in range(r["cycles"]):
-            g = se2.compose(g, z)
-            poses.append(g)
-            gait.append(k)
-        ends.append(g)
-    poses = np.array(poses)
-    poses[:, 2] = np.unwrap(poses[:, 2])
-    return GaitSequence(tuple(r["label"] for r in recs), tuple(r["cycles"] for r in recs),
-                        bookkeeping, per, poses, np.array(gait), np.array(ends))
-
-
-def speed_control_run(bookkeeping="emulated", tol="exact", path=None) -> GaitSequence:
-    """The Fig. 6b speed-control run: gaits 1-3, 5 cycles each, from the identity."""
-    return gait_sequence(range(1, 4), bookkeeping, tol, path=path)
-
-
-def steering_composite_run(bookkeeping="emulated", tol="exact", path=None) -> GaitSequence:
-    """The Fig. 6f steering composite: gaits 4-15, 3 cycles each, from the identity.
-
-    >>> steering_composite_run().end.round(2) + 0.0          # published: (19.74, 15.25)
-    array([19.74, 15.25,  0.  ])
-    """
-    return gait_sequence(range(4, 16), bookkeeping, tol, path=path)
-
-
-#: The labelled gaits that turn (Fig. 6f-g).
-TURNING_LABELS = (5, 6, 7, 8, 11, 12, 13, 14)
-
-
-def turning_radii(labels=TURNING_LABELS, bookkeeping="emulated", tol="exact",
-                  path=None) -> np.ndarray:
-    """Signed turning radii (paper eq. 16) of labelled gaits, shape ``(k,)``.
-
-    >>> turning_radii([5, 11], "exact").round(3)
-    array([-8.368, -2.981])
-    """
-    recs = labelled_gaits(list(labels), path)
-    return np.array([float(turning_radius(labelled_cycle_displacement(r, bookkeeping, tol)))
-                     for r in recs])
-
-
-def labelled_gait_comparison(labels=range(4, 16), tol="exact", path=None) -> list:
-    """Exact beside emulated per-cycle displacement and turning radius of labelled gaits.
-
-    Returns
-    -------
-    list of dict
-        One per gait: ``label``, ``role``, ``u1``, ``u2``, ``exact`` and ``emulated``
-        (lists of 3), ``difference`` (emulated minus exact), ``radius_exact``,
-        ``radius_emulated``, ``radius_difference`` (``inf`` radii for gaits that do not
-        turn; their difference is then 0 if both are infinite).
-    """
-    rows = []
-    for r in labelled_gaits(list(labels), path):
-        ze, zm = exact_cycle_displacement(r), emulated_cycle_displacement(r, tol)
-        re, rm = float(turning_radius(ze)), float(turning_radius(zm))
-        rows.append({
-            "label": r["label"], "role": r.get("role", ""), "u1": list(r["u1"]),
-            "u2": list(r["u2"]), "exact": ze.tolist(), "emulated": zm.tolist(),
-            "difference": (zm - ze).tolist(), "radius_exact": re, "radius_emulated": rm,
-            "radius_difference": 0.0 if np.isinf(re) and re == rm else rm - re,
-        })
-    return rows
-
-
-@dataclass(frozen=True)
-class SlideCurves:
-    """A subgait's displacement against its sliding input, emulated and exact.
-
-    Attributes
-    ----------
-    u2 : array, shape (n,)
-        The authors' sliding input.
-    emulated, emulated_default_tol, exact : arrays, shape (n, 3)
-        ``(x, y, theta)``; ``exact`` is the library's stance over the same path
-        (:func:`library_inputs`).
-    """
-
-    u2: np.ndarray
-    emulated: np.ndarray
-    emulated_default_tol: np.ndarray
-    exact: np.ndarray
-
-
-def slide_curves(pair=(1, 3), d=+1, u2=np.linspace(-1.0, 1.0, 41), system=None) -> SlideCurves:
-    """The S13 slide curves of the live script's Fig. 1 (lateral convention by default).
-
-    >>> c = slide_curves(u2=[-1.0, 1.0])
-    >>> c.emulated[:, 0].round(4), c.exact[:, 0].round(4)   # emulated symmetric, exact not
-    (array([0.3477, 0.3477]), array([0.2037, 0.3477]))
-    """
-    system = rigid_quadruped() if system is None else system
-    st = system.stance(*pair)
-    u2 = _check_unit("u2", u2)
-    em = emulated_sliding_displacement(st, u2, d)
-    em45 = emulated_sliding_displacement(st, u2, d, tol="ode45")
-    lu1, lu2 = library_inputs("sliding", u2, d)
-    ex = subgait_displacement(st, _reference_point(st), lu1, lu2)
-    return SlideCurves(u2, em, em45, ex)
-
-
-# ---------------------------------------------------------------------------- audit
-def load_published(path=None) -> list:
-    """The entries of ``published_values.json`` (default :data:`PUBLISHED_PATH`), validated.
-
-    Each entry has an ``id`` (str), ``what`` and ``source`` (str), a ``value`` (a number or
-    a list of numbers) and, optionally, ``u2``: a list as long as ``value``, and the
-    provenance strings of :data:`PROVENANCE_KEYS` (the paper's panel, the live script's
-    figure, and what was read off it).
-
-    Raises
-    ------
-    DataFileError
-        Missing file, not JSON, no ``values`` list, or a malformed entry.
-
-    Examples
-    --------
-    >>> [e["id"] for e in load_published()][:2]
-    ['s13_slide_zx', 's13_slide_zy']
-    """
-    path = Path(PUBLISHED_PATH if path is None else path)
-    try:
-        doc = json.loads(path.read_text())
-    except FileNotFoundError as e:
-        raise DataFileError(
-            f"the published values file {path} does not exist; pass the path of a readings "
-            "file laid out like the repository's data/published_values.json"
-        ) from e
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise DataFileError(f"the published values file {path} is not readable JSON ({e}); "
-                            "restore it") from e
-    vals = doc.get("values") if isinstance(doc, dict) else None
-    if not isinstance(vals, list) or not vals:
-        raise DataFileError(f"{path} has no non-empty list under the key 'values'; restore it")
-
-    def num(v):
-        return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-    seen = set()
-    for e in vals:
-        ok = (isinstance(e, dict) and isinstance(e.get("id"), str)
-              and all(isinstance(e.get(k), str) for k in ("what", "source"))
-              and all(isinstance(e.get(k, ""), str) for k in PROVENANCE_KEYS))
-        v = e.get("value") if ok else None
-        ok = ok and (num(v) or (isinstance(v, list) and v and all(num(x) for x in v)))
-        if ok and "u2" in e:
-            u = e["u2"]
-            ok = (isinstance(u, list) and isinstance(v, list) and len(u) == len(v)
-                  and all(num(x) for x in u))
-        if not ok or e["id"] in seen:
-            raise DataFileError(
-                f"entry {e!r} of {path} is malformed (or its id repeats): each entry needs a "
-                "unique string id, strings what and source, a number or a non-empty list of "
-                "numbers as value, optionally u2, a list of numbers as long as value, and "
-                "optionally the strings " + ", ".join(PROVENANCE_KEYS)
-            )
-        seen.add(e["id"])
-    return vals
-
-
-def last_digit(value):
-    """Unit of the last digit of a reading (``10^-decimals``), shaped like ``value``.
-
-    Read from the shortest decimal form of the float, so trailing zeros of the file's text
-    (``1.10``) are not seen: write readings without them.
-
-    >>> last_digit([1.114, 5.41, 12.287])
-    [0.001, 0.01, 0.001]
-    >>> last_digit(0.0422)
-    0.0001
-    """
-    def unit(x):
-        s = repr(float(x))
-        if "e" in s or "E" in s:
-            mant, ex = s.lower().split("e")
-            dec = len(mant.split(".")[1]) if "." in mant else 0
-            return 10.0 ** (int(ex) - dec)
-        dec = len(s.split(".")[1].rstrip("0")) if "." in s else 0
-        return 10.0 ** -dec
-    return [unit(x) for x in value] if isinstance(value, list) else unit(value)
-
-
-def _gap(a, b, unit):
-    """Largest absolute gap and largest gap in units of the last digit."""
-    a, b, u = (np.atleast_1d(np.asarray(x, float)) for x in (a, b, unit))
-    d = np.abs(a - b)
-    return float(d.max()), float((d / u).max())
-
-
-def verdict(published, emulated, emulated_default_tol, exact) -> str:
-    """A one-line verdict on one reading, computed from the four numbers.
-
-    A value *matches to the last digit* when every component lies within half a unit of
-    the reading's last digit (the reading is the value rounded); otherwise "within 0.01" is
-    the agreement issue 9 asks of the emulation (:data:`AGREEMENT`).  The cases, in order:
-    both exact and emulated match; the bookkeeping leaves the number unchanged (emulated
-    equals exact to 1e-9); the emulation matches; only the ode45-tolerance emulation
-    matches; exact is at least as close as the emulation; the emulation is within
-    :data:`AGREEMENT`; it is not.
-
-    Parameters
-    ----------
-    published, emulated, emulated_default_tol, exact : float or list of float
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> v = verdict([19.74, 15.25], [19.7416, 15.2467], [19.7416, 15.2467], [19.15, 16.88])
-    >>> print(v.replace(": ", ":\\n"))
-    bookkeeping explains it:
-    the emulation matches the reading to its last digit (exact is 1.6 away)
-    >>> print(verdict(0.3328, 0.3322, 0.3322, 0.2443).replace(": ", ":\\n"))
-    bookkeeping explains most of it:
-    the emulation is 0.0006 from the reading (6 units of its last digit), exact 0.088
-    >>> verdict(1.11, 1.1105, 1.1104, 1.1105)
-    'nothing to explain: exact and emulated both match the reading to its last digit'
-    """
-    unit = last_digit(published)
-    dm, nm = _gap(emulated, published, unit)
-    _, no = _gap(emulated_default_tol, published, unit)
-    dx, nx = _gap(exact, published, unit)
-    same = _gap(emulated, exact, 1.0)[0] <= 1e-9
-    if nm <= 0.5 and nx <= 0.5:
-        return "nothing to explain: exact and emulated both match the reading to its last digit"
-    if same:
-        return (f"the bookkeeping does not change it (emulated = exact): both are {dm:.2g} from "
-                f"the reading ({nm:.0f} units of its last digit)")
-    if nm <= 0.5:
-        return ("bookkeeping explains it: the emulation matches the reading to its last digit "
-                f"(exact is {dx:.2g} away)")
-    if no <= 0.5:
-        return ("bookkeeping and default tolerances explain it: the emulation at ode45 "
-                f"tolerances matches the reading to its last digit (at exact integration it is "
-                f"{dm:.2g} away, exact {dx:.2g})")
-    if dm >= dx:
-        return (f"not explained by the bookkeeping: exact is as close or closer ({dx:.2g}) than "
-                f"the emulation ({dm:.2g})")
-    if dm <= AGREEMENT:
-        return (f"bookkeeping explains most of it: the emulation is {dm:.1g} from the reading "
-                f"({nm:.0f} units of its last digit), exact {dx:.2g}")
-    return (f"not explained: the emulation misses the reading by {dm:.2g} (exact by {dx:.2g}), "
-            f"more than {AGREEMENT:g}")
-
-
-def _slide_component(pair, d, k):
-    """Component ``k`` of a pair's sliding subgait at the entry's ``u2`` (authors' input)."""
-    def emulated(entry, tol):
-        st = rigid_quadruped().stance(*pair)
-        return emulated_sliding_displacement(st, entry["u2"], d, tol=tol)[:, k]
-
-    def exact(entry):
-        st = rigid_quadruped().stance(*pair)
-        u1, u2 = library_inputs("sliding", entry["u2"], d)
-        return subgait_displacement(st, _reference_point(st), u1, u2)[:, k]
-
-    return emulated, exact
-
-
-def _slide_start(pair, d, u2=1.0):
-    """Stance start shape of a pair's sliding subgait at ``u2`` (authors' input)."""
-    def emulated(entry, tol):
-        st = rigid_quadruped().stance(*pair)
-        return emulated_subgait(st, "sliding", u2, d, tol=tol).alpha_start
-
-    def exact(entry):
-        st = rigid_quadruped().stance(*pair)
-        u1, lu2 = library_inputs("sliding", u2, d)
-        return stance_ends(st, _reference_point(st), u1, lu2)[0]
-
-    return emulated, exact
-
-
-#: How each published id is computed: ``id -> (emulated(entry, tol), exact(entry))``.
-EVALUATORS = {
-    "s13_slide_zx": _slide_component((1, 3), +1, 0),
-    "s13_slide_zy": _slide_component((1, 3), +1, 1),
-    "s13_slide_ztheta": _slide_component((1, 3), +1, 2),
-    "s13_slide_alpha_start": _slide_start((1, 3), +1),
-    "s24_slide_alpha_start": _slide_start((2, 4), -1),
-    "composite_end_xy": (
-        lambda entry, tol: steering_composite_run("emulated", tol).end[:2],
-        lambda entry: steering_composite_run("exact").end[:2],
-    ),
-    "speed_boxes_y": (
-        lambda entry, tol: speed_control_run("emulated", tol).gait_end[:, 1],
-        lambda entry: speed_control_run("exact").gait_end[:, 1],
-    ),
-}
-
-
-def _like(value, x):
-    """``x`` as plain floats, shaped like the entry's ``value`` (a float or a list)."""
-    x = np.asarray(x, float)
-    if isinstance(value, list):
-        if x.shape != (len(value),):
-            raise DataFileError(f"an evaluator returned shape {x.shape} for a reading of "
-                                f"{len(value)} numbers")
-        return [float(v) for v in x]
-    return float(x.reshape(-1)[0])
-
-
-def audit_entries(path=None) -> list:
-    """Every published reading beside the emulated, ode45-tolerance and exact values.
-
-    Parameters
-    ----------
-    path : str or Path, optional
-        ``published_values.json`` (default :data:`PUBLISHED_PATH`).
-
-    Returns
-    -------
-    list of dict
-        One per entry, in file order, with keys ``id``, ``what``, ``source``,
-        ``published``, ``emulated``, ``emulated_default_tol``, ``exact`` (each shaped like
-        the entry's ``value``: a float or a list of floats), ``emulated_minus_published``,
-        ``emulated_default_tol_minus_published``, ``exact_minus_published``,
-        ``last_digit`` and ``verdict`` (one line, from the numbers).  An id without an
-        evaluator in :data:`EVALUATORS` gets None values and the verdict ``"not audited"``.
-
-    Raises
-    ------
-    DataFileError
-        If the file is missing or malformed.
-
-    Examples
-    --------
-    >>> rows = {r["id"]: r for r in audit_entries()}
-    >>> print(rows["composite_end_xy"]["verdict"].replace(": ", ":\\n"))
-    bookkeeping explains it:
-    the emulation matches the reading to its last digit (exact is 1.6 away)
-    """
-    out = []
-    for e in load_published(path):
-        pub = e["value"]
-        row = {"id": e["id"], "what": e["what"], "source": e["source"], "published": pub}
-        fns = EVALUATORS.get(e["id"])
-        if fns is None:
-            row.update({k: None for k in ("emulated", "emulated_default_tol", "exact",
-                                          "emulated_minus_published",
-                                          "emulated_default_tol_minus_published",
-                                          "exact_minus_published")})
-            row.update(last_digit=last_digit(pub),
-                       verdict="not audited: no evaluator for this id in geogait.audit.emulation")
-            out.append(row)
-            continue
-        em_fn, ex_fn = fns
-        em, em45, ex = (_like(pub, em_fn(e, "exact")), _like(pub, em_fn(e, "ode45")),
-                        _like(pub, ex_fn(e)))
-
-        def diff(a, pub=pub):
-            return _like(pub, np.asarray(a) - np.asarray(pub))
-
-        row.update(emulated=em, emulated_default_tol=em45, exact=ex,
-                   emulated_minus_published=diff(em),
-                   emulated_default_tol_minus_published=diff(em45),
-                   exact_minus_published=diff(ex), last_digit=last_digit(pub),
-                   verdict=verdict(pub, em, em45, ex))
-        out.append(row)
-    return out

@@ -4,7 +4,7 @@
 glues and closes its figures and renders its animations; :func:`run_it_yourself` writes
 a chapter's "Run it yourself" section; :func:`audit_table`, :func:`gait_comparison_table` and
 :func:`slide_readings` lay out the reproduction audit (chapter 08) from
-:mod:`geogait.audit.emulation`; :func:`schedule_error_table`, :func:`extent_table` and
+:mod:`geogait.audit.published`; :func:`schedule_error_table`, :func:`extent_table` and
 :func:`following_table` lay out the planning chapter's (10) tables.  Importing this module imports neither matplotlib nor myst-nb (the
 publisher imports them when it is called).
 
@@ -356,7 +356,7 @@ def _listed(v):
 
 
 def _decimals(x) -> int:
-    from geogait.audit.emulation import last_digit
+    from geogait.audit.published import last_digit
 
     return max(0, int(round(-np.log10(last_digit(float(x))))))
 
@@ -451,9 +451,9 @@ def audit_table(rows, published) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.audit_entries`.
+        :func:`geogait.audit.published.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.emulation.load_published` (for ``u2`` and the labels).
+        :func:`geogait.audit.published.load_published` (for ``u2`` and the labels).
 
     Returns
     -------
@@ -462,7 +462,7 @@ def audit_table(rows, published) -> str:
 
     Examples
     --------
-    >>> from geogait.audit import emulation as audit
+    >>> from geogait import audit
     >>> row = {"id": "composite_end_xy", "source": "steerable live script, figure 6",
     ...        "published": [19.74, 15.25], "emulated": [19.7416, 15.2467],
     ...        "emulated_default_tol": [19.7416, 15.2467], "exact": [19.15, 16.8802],
@@ -500,14 +500,14 @@ def unexplained(rows, published) -> list:
     """The published numbers the emulation does not reproduce to their last digit.
 
     A number is reproduced when the emulated value lies within half a unit of the reading's
-    last digit (:func:`geogait.audit.emulation.last_digit`), as in :func:`geogait.audit.emulation.verdict`.
+    last digit (:func:`geogait.audit.published.last_digit`), as in :func:`geogait.audit.published.verdict`.
 
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.audit_entries`.
+        :func:`geogait.audit.published.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.emulation.load_published`.
+        :func:`geogait.audit.published.load_published`.
 
     Returns
     -------
@@ -524,7 +524,7 @@ def unexplained(rows, published) -> list:
     >>> [(u["quantity"], round(u["gap"], 4)) for u in unexplained(rows, [])]
     [('speed-control run, body $y$ after each gait (gait 1)', 0.0053)]
     """
-    from geogait.audit.emulation import last_digit
+    from geogait.audit.published import last_digit
 
     entries = {e["id"]: e for e in published}
     out = []
@@ -576,7 +576,7 @@ def gait_comparison_table(rows) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.labelled_gait_comparison`.
+        :func:`geogait.audit.runs.labelled_gait_comparison`.
 
     Returns
     -------
@@ -627,7 +627,7 @@ def slide_readings(published) -> dict:
     Parameters
     ----------
     published : list of dict
-        :func:`geogait.audit.emulation.load_published`.
+        :func:`geogait.audit.published.load_published`.
 
     Returns
     -------
@@ -637,7 +637,7 @@ def slide_readings(published) -> dict:
 
     Examples
     --------
-    >>> from geogait.audit import emulation as audit
+    >>> from geogait import audit
     >>> u, v = slide_readings(audit.load_published())[1]
     >>> u.tolist(), v.tolist()
     ([-1.0, -0.5, 0.5, 1.0], [-0.7289, -0.8068, -0.8068, -0.7289])

@@ -14,7 +14,7 @@ Commands
 ``gaits``
     The labelled gaits 1-15 of ``data/gaits.json``.
 ``audit``
-    Every published reading beside the emulated and the exact value (:mod:`geogait.audit.emulation`).
+    Every published reading beside the emulated and the exact value (:mod:`geogait.audit.published`).
 ``record``, ``replay``
     Rerun recordings (:mod:`geogait.cli.record`).
 ``schedule``, ``inverse``, ``follow``
@@ -215,7 +215,7 @@ AUDIT_KEYS = ("id", "published", "emulated", "emulated_default_tol", "exact", "v
 
 
 def cmd_audit(args) -> int:
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     n = len(audit.load_published(args.published))
     print(f"auditing {n} published readings (emulated, at ode45 tolerances, exact) ...",
