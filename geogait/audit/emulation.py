@@ -299,16 +299,8 @@ def emulated_subgait(stance, recipe, u, d=-1, *, alpha_star=None, t0=_T0, tpi=_T
                      tol="exact") -> EmulatedSubgait:
     """One subgait (or many, vectorised over ``u``) by the authors' recipe (conventions C8).
 
-    Parameters
-    ----------
-    stance : StancePair
-    recipe : {"scaling", "sliding"}
-    u : array, shape (...)
-        ``u1`` for scaling, ``u2`` for sliding (the sliding recipe is at ``u1 = 1``).
-    d : {-1, +1}
-        Flow direction ``V = d * DeltaAlpha_F``.
-    alpha_star, t0, tpi, tol
-        See :func:`full_stance`.
+    Parameters as :func:`full_stance`, and ``u (...)``: ``u1`` for scaling, ``u2`` for
+    sliding (the sliding recipe is at ``u1 = 1``).
 
     Returns
     -------

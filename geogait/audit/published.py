@@ -50,10 +50,6 @@ def load_published(path=None) -> list:
     DataFileError
         Missing file, not JSON, no ``values`` list, or a malformed entry.
 
-    Examples
-    --------
-    >>> [e["id"] for e in load_published()][:2]
-    ['s13_slide_zx', 's13_slide_zy']
     """
     path = Path(PUBLISHED_PATH if path is None else path)
     try:

@@ -1,8 +1,4 @@
-"""Labelled gaits and runs under each bookkeeping: exact, emulated (the authors') or summed.
-
->>> turning_radii([5, 11], "exact").round(3)
-array([-8.368, -2.981])
-"""
+"""Labelled gaits and runs under each bookkeeping: exact, emulated (the authors') or summed."""
 
 from __future__ import annotations
 

@@ -38,7 +38,7 @@ def parse_body(text: str) -> dict:
     Raises
     ------
     UnknownNameError
-        A key that is not a :class:`~geogait.mobility.metrics.Body` parameter.
+        A key that is not a :class:`~geogait.mobility.body.Body` parameter.
     InputRangeError
         An item not of the form ``key=number``.
     """

@@ -62,15 +62,7 @@ class GaitEvaluator:
     ``geogait.mechanics.walk``), then evaluates the stance ends of paper eq. 13-14 on the level
     curves and the closed-form holonomy, vectorised, and composes the two subgaits on SE(2).
 
-    Parameters
-    ----------
-    system : System
-    gait : {"trot", "bound", "pace"}
-    t0, tpi, sigma : float
-        Path lengths (``> 0``) and slide unit.
-    alpha_star : pair of arrays shaped (2,), optional
-        Reference shapes; found by the library's rule by default.
-    method : {"fast", "library"}
+    Parameters as :func:`~geogait.mobility.metrics.metrics` (``system`` a System).
 
     Attributes
     ----------
@@ -83,10 +75,6 @@ class GaitEvaluator:
         ``max(max(t0, tpi) + sigma, 2 t0)``.
     fallbacks : int
         How many level curves the fast method handed to the library.
-
-    Raises
-    ------
-    UnknownNameError, InputRangeError, LevelSetError, SingularShapeError
 
     Examples
     --------

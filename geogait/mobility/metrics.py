@@ -219,36 +219,9 @@ def metrics(system=None, gait: str = "trot", *, t0: float = T0[0], tpi: float = 
             u1_steer=(1.0, 1.0), alpha_star=None, method: str = "fast") -> Mobility:
     r"""Mobility metrics of one body and one gait.
 
-    All inputs lie in ``[-1, 1]`` and only inputs whose stance paths fit the swing window
-    count.  The per-cycle displacement is the exact SE(2) product ``z = z_a * z_b`` of the
-    two subgaits (conventions C7), in the body frame at the start of the cycle; each
-    subgait's stance runs from ``Phi^(u1 t0 + sigma u2)(alpha*)`` to
-    ``Phi^(-u1 tpi + sigma u2)(alpha*)`` (paper eq. 13-14).
-
-    * ``forward``, ``backward``, ``right``, ``left``: the largest ``z_y``, ``-z_y``, ``z_x``,
-      ``-z_x`` over the scaling square ``(u1_a, u1_b)`` with both slides 0 (the paper's
-      speed and course control, Fig. 6a).
-    * ``anisotropy[i]``: on the circle of direction gains of radius ``radii[i]`` (paper eq. 15,
-      slides 0), ``max_delta |z_y| / max_delta |z_x|`` (``max_abs_y[i] / max_abs_x[i]``);
-      ``n_delta`` samples then zoom.  NaN unless the whole circle is feasible; ``inf`` when
-      the gait does not move sideways at all (``max |z_x| <=``
-      :data:`~geogait.tolerances.TRANSLATION_ZERO`, the pace).
-    * ``steer_left``, ``steer_right``: the largest ``z_theta`` and ``-z_theta`` over the
-      sliding square ``(u2_a, u2_b)`` at the scalings ``u1_steer`` (the forward gait
-      ``(1, 1)`` by default, Fig. 6d); ``steering_authority`` is the larger.
-    * ``turning_radius``: the signed paper eq. 16 radius of smallest magnitude over that square
-      (``inf`` if no input turns).
-    * ``z_forward``: the displacement of the gait at ``u1 = (1, 1)``, slides 0.
-    * Pure translation: for each subgait ``k``, ``theta_equal[k]`` is its rotation at
-      ``u1 = 1, u2 = 0`` with the given ``(t0, tpi)``; ``pure_tpi[k]`` is the ``tpi`` that
-      makes that rotation exactly 0 with ``t0`` fixed (root closest to ``tpi = t0``; NaN for a
-      subgait that turns at no ``tpi``, as the pace's), and
-      ``pure_ratio[k] = t0 / pure_tpi[k]``; ``pure_ratio_half[k]`` is the same ratio at half
-      the stride (``t0 / 2``).  ``limb_ratio[k] = L_j / L_i`` for the pair ``S_ij``; the
-      paper's reading "scale ``(t0, tpi)`` by the limb-length ratio" is
-      ``t0 / tpi = limb_ratio``, and ``theta_claim[k]`` is the subgait rotation with that
-      ``tpi = t0 / limb_ratio``.  ``z_forward_pure`` is the forward gait with the pure flow
-      times of both subgaits.
+    All inputs lie in ``[-1, 1]``; only inputs whose stance paths fit the swing window
+    count.  The definitions of the metrics: the table and the details on the book's API page
+    (Other bodies).
 
     Parameters
     ----------
@@ -274,16 +247,8 @@ def metrics(system=None, gait: str = "trot", *, t0: float = T0[0], tpi: float = 
 
     Raises
     ------
-    InputRangeError, UnknownNameError
-        Bad arguments.
     LevelSetError, SingularShapeError
         The reference finder fails for this body (no theta-panel zero in the window, ...).
-
-    Notes
-    -----
-    Accuracy: each optimum to about ``1e-12`` (grid, then zoom to an input step of about
-    ``1.5e-6``); the flow times to about ``1e-13`` in arc length; the displacements
-    themselves to about ``1e-11`` (level curves) -- see the module docstring.
 
     Examples
     --------

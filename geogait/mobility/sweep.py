@@ -89,7 +89,7 @@ class Grid:
     Parameters
     ----------
     aspect, hind_ratio, hip_angle : sequences of float
-        Strictly increasing values inside :class:`~geogait.mobility.metrics.Body`'s ranges.
+        Strictly increasing values inside :class:`~geogait.mobility.body.Body`'s ranges.
     gaits : sequence of {"trot", "bound", "pace"}
     """
 
@@ -157,7 +157,7 @@ def run_cell(gait: str, aspect: float, hind_ratio: float, hip_angle: float, sett
     ----------
     gait : str
     aspect, hind_ratio, hip_angle : float
-        The :class:`~geogait.mobility.metrics.Body` parameters (the other body parameters at their
+        The :class:`~geogait.mobility.body.Body` parameters (the other body parameters at their
         defaults).
     settings : dict, optional
         Keyword arguments of :func:`~geogait.mobility.metrics` (:data:`DEFAULT_SETTINGS`).
