@@ -51,7 +51,9 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import geogait as gg  # noqa: E402
+from geogait.mobility import evaluator  # noqa: E402
 from geogait.mobility import metrics as mb  # noqa: E402
+from geogait.mobility.body import Body  # noqa: E402
 from geogait.mobility import sweep as sw  # noqa: E402
 
 FULL_CELLS = 41 * 41 * 5
@@ -67,23 +69,23 @@ class Counter:
 
     def __init__(self):
         self.n = 0
-        self._orig = mb.GaitEvaluator.net
+        self._orig = evaluator.GaitEvaluator.net
 
         def net(ev, *a, **k):
             z = self._orig(ev, *a, **k)
             self.n += int(np.prod(z[0].shape[:-1]))
             return z
 
-        mb.GaitEvaluator.net = net
+        evaluator.GaitEvaluator.net = net
 
     def close(self):
-        mb.GaitEvaluator.net = self._orig
+        evaluator.GaitEvaluator.net = self._orig
 
 
 def loop_baseline(body, gait, n, rng):
     """CPU seconds per gait of one TwoBeatGait per input (u1 scaling inputs, u2 slides)."""
     system = body.system()
-    ref = mb.GaitEvaluator(system, gait)          # reference shapes and feasible boxes
+    ref = evaluator.GaitEvaluator(system, gait)          # reference shapes and feasible boxes
     box = ref.scaling_box() or ((0.0, 0.0), (0.0, 0.0))
     u = np.stack([rng.uniform(*box[0], n), rng.uniform(*box[1], n)], -1)
     stars = ref.alpha_star
@@ -158,7 +160,7 @@ def main():
     load0 = os.getloadavg()
     step = 40 if args.quick else 20
     g = sample_grid(step, ("trot", "bound"))
-    bodies = [mb.Body(a, h, p) for a in g.aspect for h in g.hind_ratio for p in g.hip_angle[::2]]
+    bodies = [Body(a, h, p) for a in g.aspect for h in g.hind_ratio for p in g.hip_angle[::2]]
     print(f"one body: {len(bodies)} bodies x 2 gaits (fast, library, loop baseline) ...",
           file=sys.stderr)
     rows = one_body(bodies, ("trot", "bound"), 100 if args.quick else 300, True, args.repeat)

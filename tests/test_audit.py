@@ -1,4 +1,5 @@
-"""Tests of geogait.audit.emulation: the emulated bookkeeping of the reference implementation.
+"""Tests of geogait.audit (emulation, runs, published): the emulated bookkeeping of the
+reference implementation.
 
 The published readings come from ``data/published_values.json`` (the authors' saved
 outputs, read to the digits shown; each entry names its paper panel and script figure).  The exact side is checked against the library's own

@@ -17,10 +17,12 @@ import geogait as gg
 from geogait.mechanics import walk as fc
 from geogait.mobility import evaluator
 from geogait.mobility import metrics as mb
+from geogait.mobility.body import Body
+from geogait.mobility.evaluator import GaitEvaluator
 from geogait.gaits.subgaits import REFERENCE_NEAR
 
-BODIES = [mb.Body(1.0, 1.5, 0.0), mb.Body(0.7, 0.6, 0.3), mb.Body(1.8, 2.0, -0.4),
-          mb.Body(0.5, 0.5, 0.5)]
+BODIES = [Body(1.0, 1.5, 0.0), Body(0.7, 0.6, 0.3), Body(1.8, 2.0, -0.4),
+          Body(0.5, 0.5, 0.5)]
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +39,7 @@ def bound():
 
 
 def test_default_body_is_the_fiducial_rigid_quadruped():
-    q, r = mb.Body().system(), gg.rigid_quadruped()
+    q, r = Body().system(), gg.rigid_quadruped()
     for k in range(1, 5):
         assert np.allclose(q.leg(k).hip, r.leg(k).hip, atol=1e-15)
         assert q.leg(k).length == r.leg(k).length
@@ -45,7 +47,7 @@ def test_default_body_is_the_fiducial_rigid_quadruped():
 
 
 def test_body_geometry_follows_its_parameters():
-    q = mb.Body(aspect=0.5, hind_ratio=1.5, hip_angle=0.2, half_length=2.0).system()
+    q = Body(aspect=0.5, hind_ratio=1.5, hip_angle=0.2, half_length=2.0).system()
     assert [q.leg(k).length for k in range(1, 5)] == [1.0, 1.0, 1.5, 1.5]
     hips = np.array([q.leg(k).hip for k in range(1, 5)])
     assert np.allclose(np.abs(hips[:, :2]), [1.0, 2.0])          # h_x = aspect * h_y
@@ -60,7 +62,7 @@ def test_body_geometry_follows_its_parameters():
                                 dict(half_length=0.0), dict(swing=4.0), dict(aspect="wide")])
 def test_body_out_of_range_raises_named_error(kw):
     with pytest.raises(gg.InputRangeError, match=next(iter(kw))):
-        mb.Body(**kw)
+        Body(**kw)
 
 
 # ---------------------------------------------------------------- fiducial trot
@@ -164,7 +166,7 @@ def test_interior_optimum_is_a_local_maximum_to_the_stated_accuracy(bound):
 # A left-right symmetric body whose backward trot has two mirror-image optima of equal value
 # (u1 = (0.156, -0.455) and (-0.455, 0.156)): the tie rule must pick the same one whichever
 # level curves the search runs on (their values differ by about 1e-11).
-MIRROR_TIE = mb.Body(aspect=2.0, hind_ratio=1.0, hip_angle=np.pi / 6)
+MIRROR_TIE = Body(aspect=2.0, hind_ratio=1.0, hip_angle=np.pi / 6)
 
 
 @pytest.mark.parametrize("body, gait", [(BODIES[0], "trot"), (BODIES[1], "bound"),
@@ -186,7 +188,7 @@ def test_fast_method_agrees_with_the_library_level_curves(body, gait):
 
 @pytest.mark.parametrize("body, gait", [(BODIES[0], "trot"), (BODIES[2], "trot"),
                                         (BODIES[1], "bound"), (BODIES[3], "bound"),
-                                        (mb.Body(0.5, 2.0, math.pi / 6), "bound")])
+                                        (Body(0.5, 2.0, math.pi / 6), "bound")])
 def test_fast_curve_and_finder_match_the_library(body, gait):
     q = body.system()
     for (kind, start, level_of), pair in zip(REFERENCE_NEAR[gait], gg.GAIT_PAIRS[gait]):
@@ -213,7 +215,7 @@ def test_fast_curve_and_finder_match_the_library(body, gait):
 
 
 def test_reach_limited_walk_matches_the_whole_curve():
-    st = mb.Body(1.0, 1.5, 0.0).system().stance(1, 3)
+    st = Body(1.0, 1.5, 0.0).system().stance(1, 3)
     whole = fc.FastLevelCurve(st, (0.0, 0.0))
     arc = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
     assert not arc.closed and whole.closed
@@ -223,7 +225,7 @@ def test_reach_limited_walk_matches_the_whole_curve():
 
 
 def test_fast_subgait_matches_the_ode_on_a_longer_hind_leg_body():
-    ev = mb.GaitEvaluator(mb.Body(1.0, 1.5, 0.2).system(), "trot")
+    ev = GaitEvaluator(Body(1.0, 1.5, 0.2).system(), "trot")
     st, a_star = ev.stances[0], ev.alpha_star[0]
     z = ev.subgait(0, 0.7, -0.5)[0]
     s0, spi = gg.gaits.subgaits.stance_arc(0.7, -0.5)
@@ -233,7 +235,7 @@ def test_fast_subgait_matches_the_ode_on_a_longer_hind_leg_body():
 
 def test_tight_loop_round_a_maximum_of_F_is_walked_fast():
     # the trot's reference shape lies 0.02 from the maximum of F: a level loop 0.108 long
-    st = mb.Body(1.681792830507429, 0.5946035575013605, math.pi / 6).system().stance(1, 3)
+    st = Body(1.681792830507429, 0.5946035575013605, math.pi / 6).system().stance(1, 3)
     c = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
     s = np.array([-1.6, -0.05, 0.03, 0.7, 1.6])
     assert np.abs(c(s) - gg.flow(st, [0.0, 0.0], s)).max() < 1e-9     # the library's ODE flow
@@ -257,12 +259,12 @@ def test_left_right_symmetric_body_trots_forward_without_turning(body):
 
 
 def test_unequal_legs_drift_sideways_at_equal_flow_times():
-    m = mb.metrics(mb.Body(hind_ratio=1.5), "trot")
+    m = mb.metrics(Body(hind_ratio=1.5), "trot")
     # each subgait turns, the group product leaves a sideways drift per cycle
     assert abs(m.theta_equal[0]) > 1e-2 and abs(m.z_forward[0]) > 1e-2
 
 
-@pytest.mark.parametrize("body", [mb.Body(0.7, 1.0, 0.3), mb.Body(1.6, 1.0, -0.2)])
+@pytest.mark.parametrize("body", [Body(0.7, 1.0, 0.3), Body(1.6, 1.0, -0.2)])
 @pytest.mark.parametrize("gait", ["trot", "bound"])
 def test_equal_legs_need_equal_flow_times(body, gait):
     m = mb.metrics(body, gait)
@@ -270,8 +272,8 @@ def test_equal_legs_need_equal_flow_times(body, gait):
 
 
 def test_pure_flow_times_cancel_the_subgait_rotation_by_the_ode():
-    m = mb.metrics(mb.Body(hind_ratio=1.5), "trot")
-    st = mb.Body(hind_ratio=1.5).system().stance(1, 3)
+    m = mb.metrics(Body(hind_ratio=1.5), "trot")
+    st = Body(hind_ratio=1.5).system().stance(1, 3)
     sg = gg.Subgait(st, m.alpha_star[0], u1=1.0, tpi=m.pure_tpi[0])
     assert abs(sg.displacement(method="ode")[2]) < 1e-9
     assert abs(gg.Subgait(st, m.alpha_star[0], u1=1.0).displacement()[2]) > 1e-2
@@ -279,7 +281,7 @@ def test_pure_flow_times_cancel_the_subgait_rotation_by_the_ode():
 
 @pytest.mark.parametrize("hind", [0.6, 1.5, 2.0])
 def test_needed_ratio_is_not_the_limb_ratio_and_tends_to_one_at_short_strides(hind):
-    m = mb.metrics(mb.Body(hind_ratio=hind), "trot")
+    m = mb.metrics(Body(hind_ratio=hind), "trot")
     need, half = m.pure_ratio[0], m.pure_ratio_half[0]
     assert m.limb_ratio[0] == hind
     assert (need - 1) * (hind - 1) > 0                     # the claim's direction holds
@@ -313,11 +315,11 @@ def test_bad_arguments_raise_named_errors(kw, err):
 
 def test_body_without_a_reference_shape_raises_the_finders_error():
     with pytest.raises(gg.LevelSetError, match="theta-panel vanishes only outside"):
-        mb.metrics(mb.Body(0.5, 2.0, math.pi / 6), "bound")
+        mb.metrics(Body(0.5, 2.0, math.pi / 6), "bound")
 
 
 def test_input_box_is_where_the_stance_paths_fit_the_window():
-    ev = mb.GaitEvaluator(mb.Body(0.5, 0.5, 0.5).system(), "bound")
+    ev = GaitEvaluator(Body(0.5, 0.5, 0.5).system(), "bound")
     (lo, hi), full = ev.scaling_box()
     assert -1 < lo < hi < 1 and full == (-1.0, 1.0)       # S12's window limits its scaling
     assert ev.sliding_box((1.0, 1.0)) is None              # the full stride does not fit
@@ -328,7 +330,7 @@ def test_input_box_is_where_the_stance_paths_fit_the_window():
     w = ev.windows[0][0]
     assert st.in_window(c(np.array([w + 1e-9]))).all()
     assert not st.in_window(c(np.array([w - 1e-6]))).any()
-    m = mb.metrics(mb.Body(0.5, 0.5, 0.5), "bound")
+    m = mb.metrics(Body(0.5, 0.5, 0.5), "bound")
     assert math.isnan(m.steering_authority) and math.isnan(m.turning_radius)
     assert math.isfinite(m.forward) and m.forward_u1[0] <= hi + 1e-12
 
@@ -336,7 +338,7 @@ def test_input_box_is_where_the_stance_paths_fit_the_window():
 @pytest.mark.parametrize("t0, tpi", [(0.8, 0.8), (0.8, 0.5), (0.5, 1.1)])
 def test_input_boxes_end_exactly_where_a_stance_path_leaves_the_window(t0, tpi):
     # swing limits of +-0.5 rad: the windows bind at both ends
-    ev = mb.GaitEvaluator(mb.Body(hind_ratio=1.3, swing=0.5).system(), "trot", t0=t0, tpi=tpi)
+    ev = GaitEvaluator(Body(hind_ratio=1.3, swing=0.5).system(), "trot", t0=t0, tpi=tpi)
     assert all(-0.7 < lo and hi < 0.7 for lo, hi in ev.windows)
     for k in range(2):
         for fixed in (-0.6, 0.0, 0.4):
@@ -354,7 +356,7 @@ def test_input_boxes_end_exactly_where_a_stance_path_leaves_the_window(t0, tpi):
 
 
 def test_reach_limited_window_is_the_librarys():
-    st = mb.Body(hind_ratio=1.3, swing=0.5).system().stance(1, 3)
+    st = Body(hind_ratio=1.3, swing=0.5).system().stance(1, 3)
     arc = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
     assert not arc.closed
     assert np.allclose(arc.window, st.level_set([0.0, 0.0]).window, atol=1e-10)
@@ -364,7 +366,7 @@ def test_window_of_a_level_curve_that_wraps_the_torus():
     # alpha_3 runs once round: curve(s + period) = curve(s) + (0, -2 pi).  The library's
     # window searched the lower edge as the last exit before one period and ran past its
     # samples (IndexError) on such curves; both windows must end where the path leaves.
-    st = mb.Body(0.5, 0.5, -math.pi / 6).system().stance(1, 3)
+    st = Body(0.5, 0.5, -math.pi / 6).system().stance(1, 3)
     lib, fast = st.level_set([0.0, 0.0]), fc.FastLevelCurve(st, (0.0, 0.0))
     assert np.allclose(lib._shift, [0.0, -2 * np.pi]) and np.allclose(fast._shift, lib._shift)
     lo, hi = lib.window
@@ -378,7 +380,7 @@ def test_window_of_a_level_curve_that_wraps_the_torus():
 def test_strict_dict_is_strict_json():
     import json
 
-    m = mb.metrics(mb.Body(0.5, 0.5, 0.5), "bound", grid=9, n_delta=16)   # NaN steering
+    m = mb.metrics(Body(0.5, 0.5, 0.5), "bound", grid=9, n_delta=16)   # NaN steering
     d = m.as_dict(strict=True)
     assert d["steering_authority"] is None and d["gait"] == "bound"
     assert json.loads(json.dumps(d, allow_nan=False)) == d

@@ -16,6 +16,7 @@ import pytest
 import geogait as gg
 from geogait.mobility import claim
 from geogait.mobility import metrics as mb
+from geogait.mobility.body import Body
 from geogait.mobility import sweep as sw
 
 # 2 x 2 x 2 bodies, trot and bound (16 cells); the fiducial body is cell (1, 0, 0), and the
@@ -65,7 +66,7 @@ def test_result_is_in_grid_order_and_holds_the_metrics(two):
     m = doc["gaits"]["trot"]["metrics"]
     assert m["forward"].shape == (2, 2, 2) and m["anisotropy"].shape == (2, 2, 2, 3)
     assert round(float(m["forward"][1, 0, 0]), 6) == 1.734284          # the fiducial body
-    ref = mb.metrics(mb.Body(0.5, 2.0, math.pi / 6), "trot")             # an asymmetric cell
+    ref = mb.metrics(Body(0.5, 2.0, math.pi / 6), "trot")             # an asymmetric cell
     assert m["forward"][0, 1, 1] == pytest.approx(ref.forward, rel=1e-11)
     assert m["pure_ratio"][0, 1, 1] == pytest.approx(ref.pure_ratio, rel=1e-11)
     assert m["turning_radius"][0, 1, 1] == pytest.approx(ref.turning_radius, rel=1e-11)

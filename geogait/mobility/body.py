@@ -39,25 +39,8 @@ class Body:
     ``hip_angle > 0``) and the hind legs backward-outward.  Swing limits are ``+-swing``.
     The defaults are the fiducial rigid quadruped (Sec. III-A, conventions C2).
 
-    Parameters
-    ----------
-    aspect : float
-        ``h_x / h_y`` in ``[0.05, 20]``.
-    hind_ratio : float
-        ``L_hind / L_front`` in ``[0.05, 20]``.
-    hip_angle : float
-        Radians, ``|hip_angle| < pi / 2``.
-    half_length : float
-        ``h_y > 0``.
-    front_length : float
-        ``L_front > 0``.
-    swing : float
-        Swing limit in ``(0, pi)``.
-
-    Raises
-    ------
-    InputRangeError
-        A parameter outside its range (the message names it).
+    Each parameter must lie in its range of :data:`RANGES`, else
+    :class:`~geogait.errors.InputRangeError` (the message names it).
 
     Examples
     --------

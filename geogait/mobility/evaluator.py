@@ -153,19 +153,11 @@ class GaitEvaluator:
         return np.where(ok[..., None], z, np.nan), ok
 
     def net(self, u1a, u1b, u2a, u2b, tpi=(None, None)):
-        """Net displacement per cycle ``z_a * z_b`` over broadcast inputs.
+        """Net displacement per cycle ``z_a * z_b`` over broadcast inputs ``u1a, u1b, u2a, u2b``.
 
-        Parameters
-        ----------
-        u1a, u1b, u2a, u2b : arrays, broadcastable
-        tpi : pair
-            Per-subgait ``tpi`` (None: the evaluator's).
-
-        Returns
-        -------
-        z : array, shape (..., 3)
-            NaN where either stance path leaves its window.
-        ok : array of bool, shape (...)
+        ``tpi``: per-subgait ``tpi`` (None: the evaluator's).  Returns ``z (..., 3)``, NaN
+        where either stance path leaves its window, and ``ok (...)``, as
+        :meth:`GaitEvaluator.subgait`.
         """
         u1a, u1b, u2a, u2b = np.broadcast_arrays(*(np.asarray(v, float)
                                                    for v in (u1a, u1b, u2a, u2b)))

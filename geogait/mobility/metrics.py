@@ -175,12 +175,8 @@ def check_settings(gait: str = "trot", *, t0: float = T0[0], tpi: float = T0[1],
                    u1_steer=(1.0, 1.0), method: str = "fast") -> dict:
     """Check the settings of :func:`metrics` and return them as plain Python values.
 
-    Raises
-    ------
-    UnknownNameError
-        ``gait`` is not a two-beat gait.
-    InputRangeError
-        Any other setting outside its range (the message names it).
+    An unknown gait raises :class:`~geogait.errors.UnknownNameError`, any other setting
+    outside its range :class:`~geogait.errors.InputRangeError` (the message names it).
 
     Examples
     --------
