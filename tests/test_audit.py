@@ -1,4 +1,5 @@
-"""Tests of geogait.audit.emulation: the emulated bookkeeping of the reference implementation.
+"""Tests of geogait.audit (emulation, runs, published): the emulated bookkeeping of the
+reference implementation.
 
 The published readings come from ``data/published_values.json`` (the authors' saved
 outputs, read to the digits shown; each entry names its paper panel and script figure).  The exact side is checked against the library's own
@@ -16,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import geogait as gg
-from geogait.audit import emulation as audit
+from geogait import audit
 from geogait.gaits import control
 from geogait.mechanics import se2
 
