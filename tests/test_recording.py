@@ -26,7 +26,7 @@ from rerun.chunk import RrdReader
 import geogait as gg
 from geogait.cli import main as cli
 from geogait.cli import record as cli_record
-from geogait.output import recording
+from geogait.output import recording, rerun_log
 from geogait.output import scenarios as scn
 from geogait._io import atomic_paths
 from geogait.output.geometry import world_geometry
@@ -458,18 +458,18 @@ def test_recording_and_sidecar_are_replaced_together_or_not_at_all(tmp_path):
 
 def test_growing_sets_grow_by_start_step_and_respect_the_cap():
     pts = np.arange(40.0).reshape(20, 2)
-    flat, lengths = recording.growing(pts, np.arange(20), 20)
+    flat, lengths = rerun_log.growing(pts, np.arange(20), 20)
     assert lengths.tolist() == list(range(1, 21))
     assert np.array_equal(flat[-20:], pts)
-    flat, lengths = recording.growing(pts, np.arange(20), 20, max_points=5)
+    flat, lengths = rerun_log.growing(pts, np.arange(20), 20, max_points=5)
     assert lengths.max() <= 6
     assert np.array_equal(flat[-1], pts[-1])  # the newest point is always kept
 
 
 def test_gait_time_is_one_second_per_cycle():
     tau = np.array([0.0, np.pi, 2 * np.pi, 7 * np.pi])
-    assert np.allclose(recording.gait_seconds(tau), [0.0, 0.5, 1.0, 3.5])
-    assert np.allclose(recording.gait_phase(tau), [0.0, np.pi, 0.0, np.pi])
+    assert np.allclose(rerun_log.gait_seconds(tau), [0.0, 0.5, 1.0, 3.5])
+    assert np.allclose(rerun_log.gait_phase(tau), [0.0, np.pi, 0.0, np.pi])
 
 
 # ---------------------------------------------------------------------- command line
