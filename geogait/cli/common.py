@@ -4,6 +4,7 @@ types, output paths, the gait arguments and the exit-status text."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import io
 import math
 import re
@@ -16,7 +17,7 @@ from geogait._io import atomic_write
 from geogait._io import check_out_path as _check_out_path
 from geogait.gaits.subgaits import GAIT_PAIRS
 
-__all__ = ["Parser", "number", "count", "positive_int", "check_out_path", "write_output",
+__all__ = ["Parser", "subcommand", "number", "count", "positive_int", "check_out_path", "write_output",
            "parse_labels", "add_gait_args", "recording_path", "human_size", "clean_zero",
            "format_pose", "json_float", "write_csv", "EXIT_CODES", "API_TO_CLI", "MAX_LABELS",
            "PROG", "PROGRESS_GAITS", "DEFAULT_DIR"]
@@ -81,6 +82,27 @@ def number(text: str) -> float:
     if not math.isfinite(v):
         raise argparse.ArgumentTypeError(f"expected a finite number; got {text!r}")
     return v
+
+
+@contextlib.contextmanager
+def subcommand(sub, name: str, func, *, help: str, description: str, json=None):
+    """``with subcommand(sub, name, func, help=..., description=...) as p:`` add its arguments.
+
+    Adds the sub-parser ``name`` whose handler is ``func``; ``json`` (``True`` for "print
+    one JSON object", or the help text) adds ``--json`` after the body's arguments.
+
+    >>> sub = Parser(prog="demo").add_subparsers()
+    >>> with subcommand(sub, "hi", print, help="say hi", description="Say hi.", json=True) as p:
+    ...     _ = p.add_argument("--loud", action="store_true")
+    >>> vars(p.parse_args(["--json"]))
+    {'loud': False, 'json': True, 'func': <built-in function print>}
+    """
+    p = sub.add_parser(name, help=help, description=description)
+    yield p
+    if json:
+        p.add_argument("--json", action="store_true",
+                       help="print one JSON object" if json is True else json)
+    p.set_defaults(func=func)
 
 
 def count(lo: int = 1, hi: int | None = None, what: str = ""):

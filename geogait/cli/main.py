@@ -74,7 +74,7 @@ from geogait.gaits.subgaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGa
 from geogait.cli.common import (
     API_TO_CLI, EXIT_CODES, PROG, PROGRESS_GAITS, Parser, clean_zero, format_pose, json_float,
     write_csv, add_gait_args, check_out_path, count, parse_labels,
-    write_output,
+    subcommand, write_output,
 )
 
 __all__ = ["main", "build_parser", "displacement_report", "AUDIT_KEYS"]
@@ -245,57 +245,58 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"geogait {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    p = sub.add_parser("displacement", help="net displacement, subgaits, turning radius of a gait",
-                       description="Net displacement per cycle (x, y, theta in the starting body "
-                       "frame) of a two-beat gait, also over N cycles; each subgait's displacement; "
-                       "the paper's sum approximation; the turning radius (inf: no rotation).")
-    add_gait_args(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=cmd_displacement)
+    with subcommand(sub, "displacement", cmd_displacement,
+            help="net displacement, subgaits, turning radius of a gait",
+            description="Net displacement per cycle (x, y, theta in the starting body "
+            "frame) of a two-beat gait, also over N cycles; each subgait's displacement; "
+            "the paper's sum approximation; the turning radius (inf: no rotation).",
+            json=True) as p:
+        add_gait_args(p)
 
-    p = sub.add_parser("field", help="displacement field over the scaling or sliding subspace",
-                       description="Write the net displacement per cycle over a grid of the "
-                       "scaling inputs (u1_a, u1_b) with fixed slides (--slide, default 0 0), or "
-                       "of the sliding inputs (u2_a, u2_b) with fixed scalings (--scale, default "
-                       "1 1). CSV columns: u_a,u_b,x,y,theta; NPZ arrays a, b (grid, indexing "
-                       "ij), z, z_sum and a JSON 'metadata' string.")
-    add_gait_args(p, scale=None, slide=None, cycles=None)
-    p.add_argument("--subspace", choices=["scaling", "sliding"], default="scaling")
-    p.add_argument("--grid", type=count(2, control.MAX_GRID, "points per axis"), default=41,
-                   help=f"points per axis over [-1, 1], 2 to {control.MAX_GRID} (default 41)")
-    p.add_argument("--out", required=True, help="output file, .csv or .npz (written atomically; "
-                   "its folder must exist)")
-    p.set_defaults(func=cmd_field)
+    with subcommand(sub, "field", cmd_field,
+            help="displacement field over the scaling or sliding subspace",
+            description="Write the net displacement per cycle over a grid of the "
+            "scaling inputs (u1_a, u1_b) with fixed slides (--slide, default 0 0), or "
+            "of the sliding inputs (u2_a, u2_b) with fixed scalings (--scale, default "
+            "1 1). CSV columns: u_a,u_b,x,y,theta; NPZ arrays a, b (grid, indexing "
+            "ij), z, z_sum and a JSON 'metadata' string.") as p:
+        add_gait_args(p, scale=None, slide=None, cycles=None)
+        p.add_argument("--subspace", choices=["scaling", "sliding"], default="scaling")
+        p.add_argument("--grid", type=count(2, control.MAX_GRID, "points per axis"), default=41,
+                       help=f"points per axis over [-1, 1], 2 to {control.MAX_GRID} (default 41)")
+        p.add_argument("--out", required=True, help="output file, .csv or .npz (written atomically; "
+                       "its folder must exist)")
 
-    p = sub.add_parser("trajectory", help="sampled trajectory of a gait or the steering composite",
-                       description="Write a sampled trajectory as CSV with columns tau, cycle, x, "
-                       "y, theta, alpha_1..4, contact_1..4 (1 = foot pinned). With --labels, the "
-                       "labelled gaits in order, each for its cycles (Fig. 6f).")
-    add_gait_args(p)
-    p.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples per cycle"), default=200,
-                   help=f"samples per cycle (default 200; at most {MAX_SAMPLES} samples in all)")
-    p.add_argument("--labels", type=parse_labels, default=None, metavar="LIST",
-                   help="labelled gaits to chain instead, e.g. 4-15")
-    p.add_argument("--out", default=None, help="output CSV (default: standard output)")
-    p.set_defaults(func=cmd_trajectory)
+    with subcommand(sub, "trajectory", cmd_trajectory,
+            help="sampled trajectory of a gait or the steering composite",
+            description="Write a sampled trajectory as CSV with columns tau, cycle, x, "
+            "y, theta, alpha_1..4, contact_1..4 (1 = foot pinned). With --labels, the "
+            "labelled gaits in order, each for its cycles (Fig. 6f).") as p:
+        add_gait_args(p)
+        p.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples per cycle"), default=200,
+                       help=f"samples per cycle (default 200; at most {MAX_SAMPLES} samples in all)")
+        p.add_argument("--labels", type=parse_labels, default=None, metavar="LIST",
+                       help="labelled gaits to chain instead, e.g. 4-15")
+        p.add_argument("--out", default=None, help="output CSV (default: standard output)")
 
-    p = sub.add_parser("gaits", help="list the labelled gaits of data/gaits.json",
-                       description="List the paper's labelled gaits 1-15 (data/gaits.json).")
-    p.add_argument("--json", action="store_true", help="print the records as JSON")
-    p.set_defaults(func=cmd_gaits)
+    with subcommand(sub, "gaits", cmd_gaits,
+            help="list the labelled gaits of data/gaits.json",
+            description="List the paper's labelled gaits 1-15 (data/gaits.json).",
+            json="print the records as JSON") as p:
+        pass
 
-    p = sub.add_parser("audit", help="published readings beside the emulated and exact values",
-                       description="Each reading of the paper's published values (read from the "
-                       "authors' saved outputs) beside the value the authors' bookkeeping gives "
-                       "(emulated, exact integration), the same at MATLAB ode45's default "
-                       "tolerances, the exact value, and a one-line verdict.")
-    p.add_argument("--json", action="store_true",
-                   help="print a JSON list, one object per reading with the keys "
-                   + ", ".join(AUDIT_KEYS))
-    p.add_argument("--published", default=None, metavar="FILE",
-                   help="a file of published readings laid out like data/published_values.json "
-                   "(default: that file, the paper's readings with their provenance)")
-    p.set_defaults(func=cmd_audit)
+    with subcommand(sub, "audit", cmd_audit,
+            help="published readings beside the emulated and exact values",
+            description="Each reading of the paper's published values (read from the "
+            "authors' saved outputs) beside the value the authors' bookkeeping gives "
+            "(emulated, exact integration), the same at MATLAB ode45's default "
+            "tolerances, the exact value, and a one-line verdict.") as p:
+        p.add_argument("--json", action="store_true",
+                       help="print a JSON list, one object per reading with the keys "
+                       + ", ".join(AUDIT_KEYS))
+        p.add_argument("--published", default=None, metavar="FILE",
+                       help="a file of published readings laid out like data/published_values.json "
+                       "(default: that file, the paper's readings with their provenance)")
 
     from geogait.cli import mobility as cli_mobility
     from geogait.cli import planning as cli_planning

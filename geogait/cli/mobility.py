@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import math
 
+from geogait.cli.common import count, subcommand
 from geogait.errors import InputRangeError, UnknownNameError
 from geogait.gaits.subgaits import GAIT_PAIRS
 
@@ -109,51 +110,35 @@ def cmd_sweep(args) -> int:
     return 0
 
 
-def _at_least(lo):
-    import argparse
-
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number; got {text!r}") from None
-        if v < lo:
-            raise argparse.ArgumentTypeError(f"must be at least {lo}; got {v}")
-        return v
-    return parse
-
-
 def add_parsers(subparsers) -> None:
     """Add the ``mobility`` and ``sweep`` sub-commands to an ``argparse`` sub-parsers object."""
-    p = subparsers.add_parser(
-        "mobility", help="mobility metrics of one body and one gait",
-        description="Mobility metrics (geogait.mobility.metrics) of one sprawled quadruped "
-        "and one two-beat gait: fastest forward, backward and sideways motion per cycle, "
-        "anisotropy, steering authority, tightest turning radius, pure-translation flow "
-        "times. The body is the fiducial one unless --body changes its parameters.")
-    p.add_argument("--body", default="", metavar="KEY=VALUE,...",
-                   help=f"body parameters, e.g. aspect=1,hind_ratio=1.5,hip_angle=0 (keys: "
-                   f"{', '.join(_BODY_KEYS)})")
-    p.add_argument("--gait", default="trot", choices=sorted(GAIT_PAIRS))
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=cmd_mobility)
+    with subcommand(subparsers, "mobility", cmd_mobility,
+            help="mobility metrics of one body and one gait",
+            description="Mobility metrics (geogait.mobility.metrics) of one sprawled quadruped "
+            "and one two-beat gait: fastest forward, backward and sideways motion per cycle, "
+            "anisotropy, steering authority, tightest turning radius, pure-translation flow "
+            "times. The body is the fiducial one unless --body changes its parameters.",
+            json=True) as p:
+        p.add_argument("--body", default="", metavar="KEY=VALUE,...",
+                       help=f"body parameters, e.g. aspect=1,hind_ratio=1.5,hip_angle=0 (keys: "
+                       f"{', '.join(_BODY_KEYS)})")
+        p.add_argument("--gait", default="trot", choices=sorted(GAIT_PAIRS))
 
-    p = subparsers.add_parser(
-        "sweep", help="the mobility sweep over body shapes, on Dask",
-        description="Sweep the mobility metrics over aspect ratio and hind/front leg ratio "
-        "(2^linspace(-1, 1, N) each) and hip angle (linspace(-pi/6, pi/6, M)) on a Dask "
-        "LocalCluster (one worker per core by default) or an existing scheduler. Finished "
-        "cells are cached beside --out; rerun the same command to resume.")
-    p.add_argument("--grid", type=_at_least(1), default=41,
-                   help="values per ratio axis (default 41)")
-    p.add_argument("--angles", type=_at_least(1), default=5,
-                   help="hip angles (default 5)")
-    p.add_argument("--gaits", default="trot,bound", help="comma-separated (default trot,bound)")
-    w = p.add_mutually_exclusive_group()
-    w.add_argument("--workers", type=_at_least(1), default=None,
-                   help="LocalCluster worker processes (default: one per core)")
-    w.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="address of an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--out", required=True, help="result JSON file (written atomically)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(func=cmd_sweep)
+    with subcommand(subparsers, "sweep", cmd_sweep,
+            help="the mobility sweep over body shapes, on Dask",
+            description="Sweep the mobility metrics over aspect ratio and hind/front leg ratio "
+            "(2^linspace(-1, 1, N) each) and hip angle (linspace(-pi/6, pi/6, M)) on a Dask "
+            "LocalCluster (one worker per core by default) or an existing scheduler. Finished "
+            "cells are cached beside --out; rerun the same command to resume.") as p:
+        p.add_argument("--grid", type=count(1), default=41,
+                       help="values per ratio axis (default 41)")
+        p.add_argument("--angles", type=count(1), default=5,
+                       help="hip angles (default 5)")
+        p.add_argument("--gaits", default="trot,bound", help="comma-separated (default trot,bound)")
+        w = p.add_mutually_exclusive_group()
+        w.add_argument("--workers", type=count(1), default=None,
+                       help="LocalCluster worker processes (default: one per core)")
+        w.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="address of an existing Dask scheduler, e.g. tcp://host:8786")
+        p.add_argument("--out", required=True, help="result JSON file (written atomically)")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -30,7 +30,7 @@ import math
 import sys
 from pathlib import Path
 
-from geogait.cli.common import positive_int
+from geogait.cli.common import positive_int, subcommand
 from geogait.errors import GeogaitError
 from geogait.gaits.subgaits import GAIT_PAIRS
 
@@ -46,66 +46,62 @@ def add_parsers(subparsers) -> None:
     """Add ``schedule``, ``inverse`` and ``follow`` to an ``argparse`` sub-parsers object."""
     from geogait.design.schedule import DEFAULT_DEGREE, DEFAULT_DTYPE, DEFAULT_RESOLUTION
 
-    p = subparsers.add_parser(
-        "schedule", help="build and save a gain schedule (two subgait tables, .npz)",
-        description="Sample the exact displacement of each subgait on a grid of its two "
-        "inputs, check the interpolated per-cycle displacement against the exact evaluator "
-        "over 20000 seeded random inputs, and save both tables with their metadata and a "
-        "sha256 checksum as one .npz file (geogait.design.schedule.Schedule).")
-    _gait_arg(p)
-    p.add_argument("--out", required=True, help="output .npz file (written atomically)")
-    p.add_argument("--resolution", type=positive_int, default=DEFAULT_RESOLUTION,
-                   help=f"grid points per input axis (default {DEFAULT_RESOLUTION})")
-    p.add_argument("--degree", type=int, choices=(1, 3, 5), default=DEFAULT_DEGREE,
-                   help=f"spline degree of the interpolant (default {DEFAULT_DEGREE})")
-    p.add_argument("--dtype", choices=("float32", "float64"), default=DEFAULT_DTYPE,
-                   help=f"storage type of the tables (default {DEFAULT_DTYPE})")
-    p.add_argument("--json", action="store_true", help="print the metadata and error as JSON")
-    p.set_defaults(func=cmd_schedule)
+    with subcommand(subparsers, "schedule", cmd_schedule,
+            help="build and save a gain schedule (two subgait tables, .npz)",
+            description="Sample the exact displacement of each subgait on a grid of its two "
+            "inputs, check the interpolated per-cycle displacement against the exact evaluator "
+            "over 20000 seeded random inputs, and save both tables with their metadata and a "
+            "sha256 checksum as one .npz file (geogait.design.schedule.Schedule).",
+            json="print the metadata and error as JSON") as p:
+        _gait_arg(p)
+        p.add_argument("--out", required=True, help="output .npz file (written atomically)")
+        p.add_argument("--resolution", type=positive_int, default=DEFAULT_RESOLUTION,
+                       help=f"grid points per input axis (default {DEFAULT_RESOLUTION})")
+        p.add_argument("--degree", type=int, choices=(1, 3, 5), default=DEFAULT_DEGREE,
+                       help=f"spline degree of the interpolant (default {DEFAULT_DEGREE})")
+        p.add_argument("--dtype", choices=("float32", "float64"), default=DEFAULT_DTYPE,
+                       help=f"storage type of the tables (default {DEFAULT_DTYPE})")
 
-    p = subparsers.add_parser(
-        "inverse", help="inputs that give a displacement per cycle (least effort)",
-        description="Inverse gait design: of the inputs u = (u1_a, u1_b, u2_a, u2_b) in "
-        "[-1, 1]^4 whose exact displacement per cycle is the target (x, y, theta in the "
-        "starting body frame), the one of least effort |u|^2. An unreachable target is an "
-        "error that names the nearest reachable displacement, unless --clip.")
-    p.add_argument("--to", nargs=3, type=float, required=True, metavar=("X", "Y", "THETA"),
-                   help="target displacement per cycle (length units, length units, rad)")
-    _gait_arg(p)
-    p.add_argument("--clip", action="store_true",
-                   help="if the target is unreachable, return the nearest reachable one")
-    p.add_argument("--model", choices=("exact", "schedule"), default="exact",
-                   help="solve against the exact model (default) or the gain schedule")
-    p.add_argument("--schedule", default=None, metavar="FILE",
-                   help="a schedule saved by `geogait schedule` (default: built in memory)")
-    p.add_argument("--json", action="store_true",
-                   help="print one JSON object: u1, u2 (pairs), z (exact), residual, ...")
-    p.set_defaults(func=cmd_inverse)
+    with subcommand(subparsers, "inverse", cmd_inverse,
+            help="inputs that give a displacement per cycle (least effort)",
+            description="Inverse gait design: of the inputs u = (u1_a, u1_b, u2_a, u2_b) in "
+            "[-1, 1]^4 whose exact displacement per cycle is the target (x, y, theta in the "
+            "starting body frame), the one of least effort |u|^2. An unreachable target is an "
+            "error that names the nearest reachable displacement, unless --clip.",
+            json="print one JSON object: u1, u2 (pairs), z (exact), residual, ...") as p:
+        p.add_argument("--to", nargs=3, type=float, required=True, metavar=("X", "Y", "THETA"),
+                       help="target displacement per cycle (length units, length units, rad)")
+        _gait_arg(p)
+        p.add_argument("--clip", action="store_true",
+                       help="if the target is unreachable, return the nearest reachable one")
+        p.add_argument("--model", choices=("exact", "schedule"), default="exact",
+                       help="solve against the exact model (default) or the gain schedule")
+        p.add_argument("--schedule", default=None, metavar="FILE",
+                       help="a schedule saved by `geogait schedule` (default: built in memory)")
 
-    p = subparsers.add_parser(
-        "follow", help="follow a reference path, one gait per cycle, against a slipping robot",
-        description="Receding-horizon path following: at every cycle aim at the next pose of "
-        "the reference path, solve the inverse design against the gain schedule and clip it "
-        "to the reachable set. The robot slips every cycle (scale in [0.9, 1.1], heading "
-        "error up to 0.02 rad, seeded). Open loop (the plan executed blind) unless "
-        "--closed-loop (the planner sees the measured pose). Prints the cross-track and "
-        "heading error of every cycle.")
-    p.add_argument("--path", default="figure8",
-                   help="circle, figure8, lane_change or parallel_park (default figure8)")
-    p.add_argument("--cycles", type=positive_int, default=None,
-                   help="cycles to traverse the path in (default: the path's own)")
-    _gait_arg(p)
-    p.add_argument("--closed-loop", action="store_true", help="plan from the measured pose")
-    p.add_argument("--seed", type=int, default=0, help="seed of the slip (default 0)")
-    p.add_argument("--no-slip", action="store_true", help="a robot that does not slip")
-    p.add_argument("--json", action="store_true",
-                   help="print the run as one JSON object (per-cycle arrays and a summary)")
-    p.add_argument("--record", action="store_true",
-                   help="also write a rerun recording of the run (build/recordings/NAME.rrd)")
-    p.add_argument("--out", default=None, help="with --record: the .rrd file or folder")
-    p.add_argument("--smoke", action="store_true",
-                   help="with --record: few samples per cycle (quick check)")
-    p.set_defaults(func=cmd_follow)
+    with subcommand(subparsers, "follow", cmd_follow,
+            help="follow a reference path, one gait per cycle, against a slipping robot",
+            description="Receding-horizon path following: at every cycle aim at the next pose of "
+            "the reference path, solve the inverse design against the gain schedule and clip it "
+            "to the reachable set. The robot slips every cycle (scale in [0.9, 1.1], heading "
+            "error up to 0.02 rad, seeded). Open loop (the plan executed blind) unless "
+            "--closed-loop (the planner sees the measured pose). Prints the cross-track and "
+            "heading error of every cycle.") as p:
+        p.add_argument("--path", default="figure8",
+                       help="circle, figure8, lane_change or parallel_park (default figure8)")
+        p.add_argument("--cycles", type=positive_int, default=None,
+                       help="cycles to traverse the path in (default: the path's own)")
+        _gait_arg(p)
+        p.add_argument("--closed-loop", action="store_true", help="plan from the measured pose")
+        p.add_argument("--seed", type=int, default=0, help="seed of the slip (default 0)")
+        p.add_argument("--no-slip", action="store_true", help="a robot that does not slip")
+        p.add_argument("--json", action="store_true",
+                       help="print the run as one JSON object (per-cycle arrays and a summary)")
+        p.add_argument("--record", action="store_true",
+                       help="also write a rerun recording of the run (build/recordings/NAME.rrd)")
+        p.add_argument("--out", default=None, help="with --record: the .rrd file or folder")
+        p.add_argument("--smoke", action="store_true",
+                       help="with --record: few samples per cycle (quick check)")
 
 
 # --------------------------------------------------------------------------- schedule

@@ -27,7 +27,8 @@ from pathlib import Path
 from urllib.parse import quote
 
 from geogait.output import scenarios as scn
-from geogait.cli.common import DEFAULT_DIR, recording_path, human_size, add_gait_args, check_out_path, count
+from geogait.cli.common import (DEFAULT_DIR, add_gait_args, check_out_path, count, human_size,
+                                 recording_path, subcommand)
 from geogait.errors import GeogaitError, InputRangeError
 
 __all__ = ["add_parsers", "cmd_record", "cmd_replay", "resolve_recording", "rerun_binary",
@@ -36,33 +37,27 @@ __all__ = ["add_parsers", "cmd_record", "cmd_replay", "resolve_recording", "reru
 
 def add_parsers(subparsers) -> None:
     """Add the ``record`` and ``replay`` sub-commands to an ``argparse`` sub-parsers object."""
-    rec = subparsers.add_parser(
-        "record",
-        help="write a rerun recording (.rrd) of a scenario or of any gait",
-        description="Write a rerun recording of a named scenario (see --list) or of any "
-        "two-beat gait given by its inputs (--gait/--scale/--slide/--cycles).",
-    )
-    rec.add_argument("name", nargs="?", help="scenario name (see --list)")
-    rec.add_argument("--list", action="store_true", help="list the scenarios and exit")
-    rec.add_argument("--out", help=f"output .rrd file or folder (default {DEFAULT_DIR}/)")
-    rec.add_argument("--smoke", action="store_true", help="few samples per cycle (quick check)")
-    add_gait_args(rec, gait=None, cycles=3, allow_out_of_range=False,
-                  gait_help="record this gait, given by its inputs, instead of a scenario")
-    rec.set_defaults(func=cmd_record)
+    with subcommand(subparsers, "record", cmd_record,
+            help="write a rerun recording (.rrd) of a scenario or of any gait",
+            description="Write a rerun recording of a named scenario (see --list) or of any "
+            "two-beat gait given by its inputs (--gait/--scale/--slide/--cycles).") as rec:
+        rec.add_argument("name", nargs="?", help="scenario name (see --list)")
+        rec.add_argument("--list", action="store_true", help="list the scenarios and exit")
+        rec.add_argument("--out", help=f"output .rrd file or folder (default {DEFAULT_DIR}/)")
+        rec.add_argument("--smoke", action="store_true", help="few samples per cycle (quick check)")
+        add_gait_args(rec, gait=None, cycles=3, allow_out_of_range=False,
+                      gait_help="record this gait, given by its inputs, instead of a scenario")
 
-    rep = subparsers.add_parser(
-        "replay",
-        help="open a recording in rerun's viewer (native, or --web in a browser)",
-        description="Check a recording and open it in rerun's native viewer, or serve rerun's "
-        "bundled web viewer on 127.0.0.1 with --web (until Ctrl-C).",
-    )
-    rep.add_argument(
-        "target", help=f"scenario name (resolved to {DEFAULT_DIR}/NAME.rrd) or .rrd path"
-    )
-    rep.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
-    rep.add_argument("--port", type=count(0, 65535), default=9090,
-                     help="web viewer HTTP port (default 9090; 0 picks a free one)")
-    rep.set_defaults(func=cmd_replay)
+    with subcommand(subparsers, "replay", cmd_replay,
+            help="open a recording in rerun's viewer (native, or --web in a browser)",
+            description="Check a recording and open it in rerun's native viewer, or serve rerun's "
+            "bundled web viewer on 127.0.0.1 with --web (until Ctrl-C).") as rep:
+        rep.add_argument(
+            "target", help=f"scenario name (resolved to {DEFAULT_DIR}/NAME.rrd) or .rrd path"
+        )
+        rep.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
+        rep.add_argument("--port", type=count(0, 65535), default=9090,
+                         help="web viewer HTTP port (default 9090; 0 picks a free one)")
 
 
 def cmd_record(args) -> int:
