@@ -9,17 +9,12 @@ Commands::
     python3 dev.py nox -- ARGS     # any nox invocation, e.g. `python3 dev.py nox -- -s lint`
     python3 dev.py venv            # only create/refresh the venv and print its path
 
-All commands share ONE virtual environment per machine, at
-``~/.cache/geogait/venv-<first 12 hex digits of sha256(requirements.txt)>`` (override with
-the environment variable ``GEOGAIT_VENV``). It is filled once with the pinned
-``requirements.txt``, ``pip install -e . --no-deps`` and an ipykernel registered inside the
-venv; a stamp file written atomically at the end marks it complete, so an interrupted
-install is simply resumed next time. A change of requirements.txt gives a new venv.
-
-What each job does lives in ``noxfile.py`` only; this script runs the venv's ``nox`` with
-the venv's ``bin`` first on ``PATH`` and the checkout on ``PYTHONPATH`` (so the code of
-*this* checkout is tested even if the shared venv's editable install points to another
-clone of the repository).
+All commands share ONE virtual environment per machine, at ``~/.cache/geogait/venv-<first
+12 hex digits of sha256(requirements.txt)>`` (or ``$GEOGAIT_VENV``), filled once with the
+pinned ``requirements.txt``, ``pip install -e . --no-deps`` and an ipykernel inside the
+venv; a stamp written atomically at the end marks it complete (an interrupted install is
+resumed). What each job does lives in ``noxfile.py`` only; this script runs the venv's
+``nox`` with its ``bin`` first on ``PATH`` and this checkout on ``PYTHONPATH``.
 """
 
 from __future__ import annotations

@@ -7,19 +7,16 @@ dev.py puts the shared venv first on ``PATH``, so every session runs the venv's 
 * ``tests``      unit tests and doctests (``pytest -m "not slow" -n 2``)
 * ``notebooks``  every chapter notebook through papermill in smoke mode into build/smoke/,
                  then the checks of their numbers (tests/test_notebooks.py)
-* ``book``       executes the notebooks whose cached outputs are stale (:func:`copy_book`,
-                 :func:`execute`), builds the book strictly with jupyter-book from the
-                 cache and prints where index.html is; ``-- smoke`` builds the same book
-                 from smoke runs in build/smoke/book/ (fast, for iterating on the book's
-                 machinery; never the published book)
+* ``book``       executes the stale notebooks (:func:`copy_book`, :func:`execute`), builds
+                 the book strictly from the cache, prints where index.html is; ``-- smoke``:
+                 the same book from smoke runs in build/smoke/book/ (for the machinery)
 * ``browser``    every page of the book in headless Chromium (tests/test_book_browser.py);
                  ``-- smoke`` checks the smoke book
 * ``checks``     all of them, in that order, stopping at the first failure, on this checkout
 * ``ci``         ``checks`` on a fresh clone of HEAD in an empty temporary folder (dev.py test)
 * ``mutation``   (not part of ``ci``) mutation testing of the pure modules with mutmut
-                 (pinned in requirements.txt), one module at a time at ``nice -n 19``:
-                 ``python3 dev.py nox -- -s mutation -- [MODULE ...] [--sample N]
-                 [--seed S] [--jobs J]``; see :func:`mutation`
+                 ([tool.mutmut] in pyproject.toml) at ``nice -n 19``: ``python3 dev.py nox
+                 -- -s mutation -- [MODULE ...] [--sample N] [--seed S] [--jobs J]``
 """
 
 from __future__ import annotations
@@ -82,16 +79,13 @@ def inputs_sha256() -> str:
 
 
 def copy_book(session: nox.Session, smoke: bool = False) -> list[Path]:
-    """Copy book/ to build/book/, each notebook with papermill's parameters cell; return the
-    copies whose outputs jupyter-cache does not hold.
+    """Copy book/ to build/book/ (``smoke``: build/smoke/book/), each notebook with papermill's
+    parameters cell; return the copies whose outputs jupyter-cache does not hold.
 
-    With ``smoke`` the copy goes to build/smoke/book/ and the notebooks run in smoke mode
-    into build/smoke/ (their own cache).
-    The injected cell (``out_dir`` = build/, ``smoke = False``; hidden in the book) carries
-    :func:`inputs_sha256` in its metadata. jupyter-cache keys a notebook on its code cells
-    and their metadata, so a notebook is stale when its code, the library or the data
-    change, and also when its numbers JSON is missing. A stale notebook loses its old
-    figures and numbers here.
+    The injected cell (hidden) carries :func:`inputs_sha256` in its metadata, and
+    jupyter-cache keys a notebook on its code cells and their metadata: a notebook is stale
+    when its code, the library or the data change, or its numbers JSON is missing. A stale
+    notebook loses its old figures and numbers here.
     """
     import nbformat
     from jupyter_cache import get_cache
@@ -227,139 +221,69 @@ def ci(session: nox.Session) -> None:
     shutil.rmtree(folder, ignore_errors=True)
 
 
-#: Each pure module and its fast, targeted tests (pytest arguments: the test files that
-#: exercise it directly, less their slowest cross-checks where the file has others that
-#: cover the same code). mutmut first records which of these tests call which function,
-#: then runs, for each mutant, only the tests that call the mutated function.
-MUTATION_TESTS = {
-    "mechanics.se2": ["tests/test_se2.py"],
-    "mechanics.stance": ["tests/test_stance.py"],
-    "mechanics.flows": ["tests/test_flows.py"],
-    # the three ODE-baseline comparisons over many gaits take 80 s of the file's 125 s; the
-    # ODE path stays covered by test_stance_pose_matches_ode_integration_mid_stance,
-    # test_sum_approximation_is_exact_without_rotation_only and the sequence test
-    "gaits.subgaits": ["tests/test_gaits.py", "--deselect",
-              "tests/test_gaits.py::test_fast_evaluator_equals_ode_baseline_on_random_trots",
-              "--deselect",
-              "tests/test_gaits.py::test_fast_evaluator_equals_ode_baseline_for_bound_and_pace"],
-    "gaits.control": ["tests/test_control.py"],
-    "_io": ["tests/test_io.py"],
-}
-#: Hypothesis examples per property test during mutation testing (50 in the test suite).
-MUTATION_HYPOTHESIS_EXAMPLES = "10"
 #: mutmut exit codes (mutmut.stats.status_by_exit_code) counted as killed: a failing test
 #: (1, 3) or a timeout (the mutant made the tests hang: 24, 36, 152, 255, -24).
 MUTANT_KILLED = {1, 3, 24, 36, 152, 255, -24}
-MUTANT_SURVIVED = {0}
-
-
-def _module_path(module: str) -> str:
-    """``"mechanics.se2"`` -> ``"mechanics/se2.py"`` (the file under geogait/)."""
-    return module.replace(".", "/") + ".py"
-
-
-def _mutation_project(module: str) -> Path:
-    """A scratch copy of the project for mutating ``geogait/<module>.py`` alone."""
-    root = layout.BUILD / "mutation" / module
-    shutil.rmtree(root, ignore_errors=True)
-    (root / "tests").mkdir(parents=True)
-    ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
-    shutil.copytree(layout.ROOT / "geogait", root / "geogait", ignore=ignore)
-    shutil.copytree(layout.ROOT / "data", root / "data")
-    for test in ["tests/conftest.py", *MUTATION_TESTS[module]]:
-        if test.endswith(".py"):
-            shutil.copy2(layout.ROOT / test, root / test)
-    config = {
-        "source_paths": ["geogait"],
-        "only_mutate": [f"geogait/{_module_path(module)}"],
-        "also_copy": ["data"],
-        "pytest_add_cli_args": ["-p", "no:cacheprovider", "-q"],
-        "pytest_add_cli_args_test_selection": MUTATION_TESTS[module],
-        "use_git_change_detection": False,
-    }
-    (root / "pyproject.toml").write_text(
-        "[tool.pytest.ini_options]\n"
-        'markers = ["slow: long-running end-to-end tests"]\n'
-        "timeout = 600\n\n[tool.mutmut]\n"
-        + "".join(f"{k} = {json.dumps(v)}\n" for k, v in config.items()))
-    return root
-
-
-def _mutant_results(root: Path, module: str) -> dict:
-    """mutant name -> mutmut exit code (None: not run), from mutmut's .meta file."""
-    meta = root / "mutants" / "geogait" / f"{_module_path(module)}.meta"
-    return json.loads(meta.read_text())["exit_code_by_key"] if meta.exists() else {}
 
 
 @nox.session
 def mutation(session: nox.Session) -> None:
-    """Mutation testing of the pure modules with mutmut, one module at a time, at nice 19.
+    """Mutation testing with mutmut at nice 19, configured in pyproject.toml ([tool.mutmut]:
+    the pure modules, their fast tests, build/mutation/mutants/).
 
-    Arguments after ``--``: module names under geogait/, dotted (default: every key of
-    :data:`MUTATION_TESTS`, such as ``mechanics.se2``),
-    ``--sample N`` to test a seeded random sample of N of each module's mutants instead of
-    all of them (``--seed S``, default 11: the same sample every time), ``--jobs J``
-    parallel mutants (default 2). Each module runs in a scratch copy of the project under
-    build/mutation/<module>/ (PYTHONPATH unset, so that the mutated copy is imported); its
-    report, with the kill rate and every survivor's diff, goes to
-    build/mutation/<module>/report.md and a summary to build/mutation/summary.json.
+    Arguments after ``--``: dotted module names under geogait/ (default: every file of
+    ``only_mutate``, such as ``mechanics.se2``), ``--sample N`` to test a seeded random
+    sample of N of each module's mutants (``--seed S``, default 11), ``--jobs J`` parallel
+    mutants (default 2). PYTHONPATH is unset, so that the mutated copy is imported. Each
+    module's kill rate and survivors' diffs go to build/mutation/<module>.md, a summary to
+    build/mutation/summary.json.
     """
-    args = list(session.posargs)
-    opts = {"--sample": None, "--seed": "11", "--jobs": "2"}
-    for key in opts:
-        if key in args:
-            k = args.index(key)
-            opts[key] = args[k + 1]
-            del args[k:k + 2]
-    modules = args or list(MUTATION_TESTS)
-    unknown = [m for m in modules if m not in MUTATION_TESTS]
+    import tomllib
+
+    args, opts = list(session.posargs), {"--sample": None, "--seed": "11", "--jobs": "2"}
+    for key in [k for k in opts if k in args]:
+        opts[key] = args.pop(args.index(key) + 1)
+        args.remove(key)
+    config = tomllib.loads((layout.ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]
+    paths = {p.removeprefix("geogait/").removesuffix(".py").replace("/", "."): p
+             for p in config["only_mutate"]}
+    unknown = [m for m in args if m not in paths]
     if unknown:
-        session.error(f"unknown module {unknown[0]!r}; choose among {', '.join(MUTATION_TESTS)}")
+        session.error(f"unknown module {unknown[0]!r}; choose among {', '.join(paths)}")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env["GEOGAIT_HYPOTHESIS_EXAMPLES"] = MUTATION_HYPOTHESIS_EXAMPLES
-    summary_path = layout.BUILD / "mutation" / "summary.json"
+    env["GEOGAIT_HYPOTHESIS_EXAMPLES"] = "10"  # examples per property test (50 in the suite)
+    mutants = layout.ROOT / config["mutants_dir"]
+    summary_path = mutants.parent / "summary.json"
     summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
-    for module in modules:
-        root = _mutation_project(module)
-        mutmut = ["nice", "-n", "19", sys.executable, "-m", "mutmut", "run",
-                  "--max-children", opts["--jobs"]]
-        names = []
-        if opts["--sample"] is not None:
-            # generate the mutants and the test map, running only each function's first mutant
-            session.log(f"{module}: generating mutants and mapping tests to functions")
-            subprocess.run(mutmut + [f"geogait.{module}.*__mutmut_1"], cwd=root, env=env,
-                           check=True)
-            every = sorted(_mutant_results(root, module))
+    mutmut = ["nice", "-n", "19", sys.executable, "-m", "mutmut", "run", "--max-children",
+              opts["--jobs"]]
+    for module in args or list(paths):
+        meta, names = mutants / f"{paths[module]}.meta", []
+        if opts["--sample"] is not None:  # make the mutants and the test map first
+            subprocess.run(mutmut + [f"geogait.{module}.*__mutmut_1"], cwd=layout.ROOT,
+                           env=env, check=True)
+            every = sorted(json.loads(meta.read_text())["exit_code_by_key"])
             names = sorted(random.Random(int(opts["--seed"])).sample(
                 every, min(int(opts["--sample"]), len(every))))
-            session.log(f"{module}: testing a sample of {len(names)} of {len(every)} mutants "
-                        f"(seed {opts['--seed']})")
-        else:
-            session.log(f"{module}: testing every mutant")
-        subprocess.run(mutmut + names, cwd=root, env=env, check=True)
-        results = _mutant_results(root, module)
+        subprocess.run(mutmut + (names or [f"geogait.{module}.*"]), cwd=layout.ROOT, env=env,
+                       check=True)
+        results = json.loads(meta.read_text())["exit_code_by_key"]
         tested = {n: results[n] for n in (names or results)}
         killed = sorted(n for n, c in tested.items() if c in MUTANT_KILLED)
-        survived = sorted(n for n, c in tested.items() if c in MUTANT_SURVIVED)
-        other = sorted(n for n, c in tested.items() if n not in killed and n not in survived)
+        survived = sorted(n for n, c in tested.items() if c == 0)
+        other = sorted(set(tested) - set(killed) - set(survived))
         rate = len(killed) / max(1, len(killed) + len(survived))
-        show = ("import sys\nfrom mutmut.__main__ import show\n"
-                "for name in sys.argv[1:]:\n    show.callback(name)\n")
-        diffs = subprocess.run([sys.executable, "-c", show, *survived], cwd=root, env=env,
+        show = "import sys\nfrom mutmut.__main__ import show\nfor n in sys.argv[1:]: show.callback(n)"
+        diffs = subprocess.run([sys.executable, "-c", show, *survived], cwd=layout.ROOT, env=env,
                                capture_output=True, text=True).stdout
-        (root / "report.md").write_text(
-            f"# mutmut on geogait/{_module_path(module)}\n\n"
-            f"tests: {' '.join(MUTATION_TESTS[module])}\n"
-            f"mutants: {len(results)}; tested: {len(tested)}"
-            + (f" (seeded sample, seed {opts['--seed']})" if names else " (all)") + "\n"
-            f"killed: {len(killed)}; survived: {len(survived)}; other (no tests, "
-            f"suspicious): {len(other)} {other}\nkill rate: {100 * rate:.1f} %\n\n"
-            "## survivors\n\n```diff\n" + diffs + "```\n")
         summary[module] = {"mutants": len(results), "tested": len(tested),
                            "sample_seed": int(opts["--seed"]) if names else None,
                            "killed": len(killed), "survived": len(survived),
-                           "other": len(other), "kill_rate": round(rate, 4),
-                           "survivors": survived}
+                           "other": len(other), "kill_rate": round(rate, 4), "survivors": survived}
         summary_path.write_text(json.dumps(summary, indent=1) + "\n")
+        report = mutants.parent / f"{module}.md"
+        report.write_text(f"# mutmut on geogait/{paths[module]}\n\n```json\n"
+                          f"{json.dumps(summary[module] | {'other': other}, indent=1)}\n```\n\n"
+                          f"## survivors\n\n```diff\n{diffs}```\n")
         session.log(f"{module}: {len(killed)} of {len(killed) + len(survived)} killed "
-                    f"({100 * rate:.1f} %); report: {root / 'report.md'}")
+                    f"({100 * rate:.1f} %); report: {report}")

@@ -1,5 +1,5 @@
 """Tests of the book's light animations (geogait.plotting.animate.render_video) and of the
-publisher entry point (geogait.book.tools.FigurePublisher.animation).
+publisher entry point (geogait.book.chapter.FigurePublisher.animation).
 
 The videos are decoded again with ffmpeg (through imageio-ffmpeg's reader, independent of
 the writer's pipe) to check what a reader's browser gets: the frame count, the size, the
@@ -17,7 +17,7 @@ import pytest
 from PIL import Image
 
 import geogait as gg
-from geogait.book import tools as booktools
+from geogait.book import chapter as booktools
 from geogait.errors import InputRangeError, ShapeInputError
 from geogait.plotting import STANCE_COLOR, SWING_COLOR, animate
 

@@ -149,7 +149,7 @@ def test_run_it_yourself_renders_download_links_under_myst_nb(tmp_path):
     import nbformat
     from sphinx.cmd.build import build_main
 
-    from geogait.book.tools import run_it_yourself
+    from geogait.book import run_it_yourself
 
     src, rec = tmp_path / "build" / "book", tmp_path / "build" / "recordings"
     src.mkdir(parents=True)

@@ -113,7 +113,7 @@ def notebook_numbers(notebook_run) -> dict[str, dict]:
 def chapter(notebook_numbers: dict[str, dict], name: str) -> dict:
     """Numbers of chapter ``name``; skips the test if that notebook does not exist yet.
 
-    A file in the ``geogait.book.tools.write_numbers`` layout
+    A file in the ``geogait.book.chapter.write_numbers`` layout
     (``{"chapter": ..., "geogait_version": ..., "numbers": {...}}``) gives its inner
     ``"numbers"`` mapping; any other JSON object is returned as it is.
     """
@@ -152,12 +152,12 @@ def test_numbers_json_written(notebook_run, name):
 
 @pytest.mark.parametrize("name", _params(NAMES))
 def test_numbers_json_says_it_is_a_smoke_run(notebook_run, name):
-    """The numbers JSON records the mode that wrote it (booktools.write_numbers(smoke=...))."""
+    """The numbers JSON records the mode that wrote it (geogait.book.Chapter(smoke=...))."""
     doc = notebook_run.numbers.get(name)
     assert isinstance(doc, dict), f"{name}: no numbers/{name}.json"
     assert doc.get("smoke") is True, (
         f"{name}: numbers/{name}.json says smoke = {doc.get('smoke')!r} after a smoke run; "
-        "pass smoke=smoke to booktools.write_numbers")
+        "pass smoke=smoke to geogait.book.Chapter")
 
 
 @pytest.mark.parametrize("name", _params(NAMES))
@@ -190,7 +190,7 @@ def test_figure_png_written(notebook_run, name):
 
 
 def _ch(notebook_numbers, name: str) -> dict:
-    """The ``numbers`` mapping of a chapter's numbers JSON (booktools.write_numbers layout)."""
+    """The ``numbers`` mapping of a chapter's numbers JSON (geogait.book.chapter.write_numbers layout)."""
     doc = chapter(notebook_numbers, name)
     return doc.get("numbers", doc)
 
@@ -411,6 +411,8 @@ def test_no_output_prints_a_path_or_debug_structure(notebook_run, name):
 @pytest.mark.parametrize("name", READER_CHECKED)
 def test_plumbing_is_hidden_and_visible_cells_are_short(name):
     """Parameters, smoke switch and imports are tagged away; shown cells fit the column."""
+    import re
+
     import nbformat
 
     nb = nbformat.read(layout.BOOK / f"{name}.ipynb", as_version=4)
@@ -420,7 +422,7 @@ def test_plumbing_is_hidden_and_visible_cells_are_short(name):
     for cell in code:
         tags = cell.metadata.get("tags", [])
         src = cell.source
-        plumbing = ("write_numbers(" in src or "publish(" in src or "glue(" in src
+        plumbing = (re.search(r"\bch\.(write|figure|animation|put|record|glue)\(", src)
                     or "import " in src and "Markdown" not in src and "HTML" not in src)
         if plumbing:
             assert any(t in tags for t in PLUMBING), f"{name}: plumbing shown:\n{src[:300]}"

@@ -1,2 +1,6 @@
-"""The notebooks' helpers (not library code): publishing figures and animations, writing
-a chapter's numbers, the tables and the "Run it yourself" sections (:mod:`.tools`)."""
+"""The notebooks' helpers (not library code): a chapter's publisher and number recorder
+(:mod:`.chapter`) and the reproduction audit's tables (:mod:`.audit_tables`)."""
+
+from geogait.book.chapter import Chapter, fmt_radius, fmt_zero, markdown_table, run_it_yourself
+
+__all__ = ["Chapter", "markdown_table", "run_it_yourself", "fmt_zero", "fmt_radius"]

@@ -1,52 +1,9 @@
-"""The geogait command line: ``python -m geogait <command> ...``.
-
-Commands
---------
-``displacement``
-    Net displacement per cycle (and over N cycles) of one two-beat gait, each subgait's
-    displacement, the paper's sum approximation (paper eq. 11) and the turning radius
-    (paper eq. 16).
-``field``
-    A displacement field over the scaling or sliding subspace, written to CSV or NPZ.
-``trajectory``
-    A sampled trajectory (body pose, leg angles, contacts) of one gait or of the labelled
-    steering composite, written to CSV.
-``gaits``
-    The labelled gaits 1-15 of ``data/gaits.json``.
-``audit``
-    Every published reading beside the emulated and the exact value (:mod:`geogait.audit.emulation`).
-``record``, ``replay``
-    Rerun recordings (:mod:`geogait.cli.record`).
-``schedule``, ``inverse``, ``follow``
-    Gain schedules, inverse gait design and path following (:mod:`geogait.cli.planning`).
-
-Every command has ``--help``. Every command reports errors the same way (:data:`EXIT_CODES`,
-also shown by ``--help``): one line ``geogait: error: <message>`` on stderr.
-
-Shared machinery (every subcommand gets it by being added to :func:`build_parser`'s
-sub-parsers and by raising, never printing, its errors)
---------------------------------------------------------------------------------
-* :class:`Parser` -- the parser class of the program and of every sub-parser added to it:
-  an argument error is one line and exit status 2, and negative numbers in any notation
-  (``-1``, ``-.5``, ``-1e-1``, ``-inf``) are values, never mistaken for options.
-* :func:`number` -- the ``type=`` of every numeric option: a finite float; anything else
-  is an argument error naming the option.
-* :func:`count` -- ``type=count(lo, hi)`` for whole numbers with bounds (a grid size, a
-  number of samples, a port): the bound is in the message, so that work a request may ask
-  for is bounded before any is done (:data:`geogait.gaits.control.MAX_GRID`,
-  :data:`geogait.gaits.subgaits.MAX_SAMPLES`).
-* :func:`check_out_path` -- call it on an ``--out`` before computing: a missing or
-  read-only folder, or a path that is a folder, is a bad argument (exit 2) naming the
-  user's path.
-* :func:`write_output` -- writes a file atomically (``geogait._io.atomic_write``: a hidden
-  ``.NAME.PID.HEX.geogait-partial`` renamed into place, the user's umask, stale partial
-  files of killed runs removed); an OS error while writing names the user's path (exit 1).
-* :func:`main` -- the one error path: a :class:`~geogait.errors.GeogaitError` is a bad
-  argument or input (exit 2), an ``OSError`` a file that could not be read or written
-  (exit 1), Ctrl-C (SIGINT) stops with one line and exit 130 (no traceback; temporary
-  files are removed).  Library messages that name an API keyword (``API_TO_CLI``) are
-  shown with the command's flag instead, or without the hint where the command has no
-  such flag.
+"""The geogait command line, ``python -m geogait <command> ...``: :func:`build_parser` and
+:func:`main`, the one error path, and the gait commands (``displacement``, ``field``,
+``trajectory``, ``gaits``, ``audit``); ``record``/``replay``, ``mobility``/``sweep`` and
+``schedule``/``inverse``/``follow`` are in :mod:`.record`, :mod:`.mobility` and
+:mod:`.planning`, what they share in :mod:`.common`. Every command has ``--help``; the
+book's API page (The command line) describes them, their errors and exit statuses.
 
 >>> main(["displacement", "--scale", "1", "1", "--json"])  # doctest: +ELLIPSIS
 {"gait": "trot", ...}

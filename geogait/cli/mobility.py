@@ -1,14 +1,6 @@
-"""The ``mobility`` and ``sweep`` sub-commands of ``python -m geogait`` (issue 12).
-
-``geogait/cli.py`` calls :func:`add_parsers` on its sub-parsers; each handler returns the
-exit status or raises :class:`~geogait.errors.GeogaitError`, which ``geogait.cli.main``
-reports on its one error path (one line, exit status 2).
-
-* ``mobility [--body aspect=A,hind_ratio=H,hip_angle=P] [--gait trot] [--json]`` -- the
-  mobility metrics of one body (:func:`geogait.mobility.metrics`);
-* ``sweep [--grid N] [--angles M] [--gaits trot,bound] [--workers K | --scheduler ADDRESS]
-  --out FILE`` -- the sweep over body shapes on Dask (:func:`geogait.mobility.sweep.sweep`); rerun
-  the same command to resume an interrupted sweep.
+"""The ``mobility`` (:func:`geogait.mobility.metrics`) and ``sweep``
+(:func:`geogait.mobility.sweep.sweep`; rerun it to resume) sub-commands; each handler
+returns the exit status or raises, and :func:`geogait.cli.main.main` reports the error.
 
 >>> import argparse
 >>> p = argparse.ArgumentParser(prog="geogait"); sub = p.add_subparsers()

@@ -1,20 +1,7 @@
-"""The ``schedule``, ``inverse`` and ``follow`` sub-commands of ``python -m geogait`` (issue 13).
-
-``geogait/cli.py`` calls :func:`add_parsers` on its sub-parsers; each handler returns the
-exit status or raises :class:`~geogait.errors.GeogaitError`, which ``geogait.cli.main``
-reports like every other command's errors (one line, exit status 2).
-
-* ``schedule --gait trot --out trot_schedule.npz [--resolution N] [--degree K]
-  [--dtype T] [--json]`` -- build a gain schedule (:class:`geogait.design.schedule.Schedule`),
-  check it against the exact evaluator and save it;
-* ``inverse --to X Y THETA [--gait G] [--clip] [--model M] [--schedule FILE] [--json]`` --
-  the least-effort inputs of one displacement per cycle (:func:`geogait.design.planning.inverse`);
-  an unreachable target is an error (exit 2, naming the nearest reachable displacement)
-  unless ``--clip``;
-* ``follow --path figure8 [--cycles N] [--closed-loop] [--seed S] [--no-slip] [--json]
-  [--record [--out PATH]]`` -- receding-horizon path following against a slipping robot
-  (:func:`geogait.design.planning.follow`), open loop unless ``--closed-loop``; ``--record``
-  writes a rerun recording of the run (:func:`geogait.output.scenarios.path_following`).
+"""The ``schedule`` (:class:`geogait.design.schedule.Schedule`), ``inverse``
+(:func:`geogait.design.planning.inverse`) and ``follow`` (:func:`geogait.design.planning.follow`)
+sub-commands; each handler returns the exit status or raises, and
+:func:`geogait.cli.main.main` reports the error.
 
 >>> import argparse
 >>> p = argparse.ArgumentParser(prog="geogait"); sub = p.add_subparsers()

@@ -1,14 +1,6 @@
-"""The ``record`` and ``replay`` sub-commands of ``python -m geogait`` (rerun recordings).
-
-``geogait/cli.py`` calls :func:`add_parsers` on its sub-parsers; each handler returns the
-exit status or raises :class:`~geogait.errors.GeogaitError`, which ``geogait.cli.main``
-reports like every other command's errors.
-
-* ``record NAME [--out PATH] [--smoke]`` -- write ``build/recordings/NAME.rrd``;
-* ``record --list`` -- list the scenarios with their titles;
-* ``record --gait trot --scale A B --slide A B --cycles N [--out PATH]`` -- any gait;
-* ``replay NAME|PATH [--web] [--port N]`` -- check a recording and hand over to rerun's
-  native viewer, or (``--web``) to rerun serving its bundled web viewer on 127.0.0.1.
+"""The ``record`` (a scenario or any gait, to ``build/recordings/NAME.rrd``) and ``replay``
+(rerun's native viewer, or its web viewer on 127.0.0.1) sub-commands; each handler returns
+the exit status or raises, and :func:`geogait.cli.main.main` reports the error.
 
 >>> import argparse
 >>> p = argparse.ArgumentParser(prog="geogait"); sub = p.add_subparsers()

@@ -8,7 +8,7 @@ frames as an H.264 ``.mp4`` with the ffmpeg binary of the pinned ``imageio-ffmpe
 beside a poster ``.png`` (the first frame).  Both are written atomically and carry the
 geogait version and the drawing parameters (the video's ``comment`` tag, the PNG's
 ``Description`` text chunk).  The book shows them with
-:meth:`geogait.book.tools.FigurePublisher.animation`.
+:meth:`geogait.book.chapter.FigurePublisher.animation`.
 
 >>> import tempfile, pathlib
 >>> import geogait as gg

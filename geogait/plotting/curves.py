@@ -40,7 +40,7 @@ def input_curves(axes, u, curves, *, readings=None, reading_label="published rea
         Legend label -> displacements, array shape (n, 3).
     readings : dict, optional
         Component index -> ``(u, value)``, arrays shape (k,): points to mark (e.g.
-        published readings; :func:`geogait.book.tools.slide_readings`).
+        published readings; :func:`geogait.book.audit_tables.slide_readings`).
     reading_label : str
     input_label : str
         The horizontal axis label.

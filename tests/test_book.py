@@ -1,4 +1,4 @@
-"""Tests of geogait.book.tools: the numbers files and the reproduction audit's tables."""
+"""Tests of geogait.book: a chapter's numbers file and recorder, and the reproduction audit's tables."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 import geogait as gg
 from geogait.audit import emulation as audit
-from geogait.book import tools as booktools
+from geogait.book import audit_tables, chapter
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +25,7 @@ def rows():
 # --------------------------------------------------------------------------- numbers files
 @pytest.mark.parametrize("smoke", [True, False])
 def test_numbers_file_records_the_mode_and_the_version(tmp_path, smoke):
-    path = booktools.write_numbers(tmp_path, "00_x", {"z": np.array([1.0, np.inf])},
+    path = chapter.write_numbers(tmp_path, "00_x", {"z": np.array([1.0, np.inf])},
                                    smoke=smoke)
     doc = json.loads(path.read_text())
     assert doc["smoke"] is smoke and doc["chapter"] == "00_x"
@@ -34,10 +34,35 @@ def test_numbers_file_records_the_mode_and_the_version(tmp_path, smoke):
 
 def test_numbers_file_needs_the_mode(tmp_path):
     with pytest.raises(TypeError):
-        booktools.write_numbers(tmp_path, "00_x", {})  # smoke is required
+        chapter.write_numbers(tmp_path, "00_x", {})  # smoke is required
     with pytest.raises(gg.ShapeInputError, match="smoke"):
-        booktools.write_numbers(tmp_path, "00_x", {}, smoke="yes")
+        chapter.write_numbers(tmp_path, "00_x", {}, smoke="yes")
     assert not (tmp_path / "numbers" / "00_x.json").exists()
+
+
+def test_chapter_writes_what_write_numbers_writes(tmp_path):
+    """``Chapter.write`` is ``write_numbers`` of the recorded numbers plus ``figures``."""
+    ch = chapter.Chapter(tmp_path / "a", "07_demo", smoke=False, glue=False)
+    ch.record("x", np.float64(0.5))
+    ch.record(y=[1, 2], z={"k": np.inf})
+    ch.put("w", 3)
+    ch.write({"v": "text"})
+    direct = chapter.write_numbers(tmp_path / "b", "07_demo", {
+        "x": np.float64(0.5), "y": [1, 2], "z": {"k": np.inf}, "w": 3, "v": "text",
+        "figures": []}, smoke=False)
+    assert (tmp_path / "a" / "numbers" / "07_demo.json").read_bytes() == direct.read_bytes()
+
+
+def test_chapter_put_glues_under_the_chapter_tag(monkeypatch, tmp_path):
+    import myst_nb
+
+    glued = []
+    monkeypatch.setattr(myst_nb, "glue", lambda k, v, display: glued.append((k, v, display)))
+    ch = chapter.Chapter(tmp_path, "09_demo", smoke=True)
+    ch.put("speed", 1.5)
+    ch.glue("verbatim", "x")
+    assert glued == [("c09_speed", 1.5, False), ("verbatim", "x", False)]
+    assert ch.numbers == {"speed": 1.5}
 
 
 # --------------------------------------------------------------------------- audit table
@@ -70,13 +95,13 @@ def _num(cell):
 
 
 def test_grid_table_spans_and_wraps():
-    text = booktools.grid_table(["a", "b"], [["1", "22"], "one two three four five six"])
+    text = audit_tables.grid_table(["a", "b"], [["1", "22"], "one two three four five six"])
     assert _grid_rows("```{eval-rst}\n" + text + "\n```") == [
         ["a", "b"], ["1", "22"], "one two three four five six"]
 
 
 def test_audit_table_has_a_block_per_reading_and_a_row_per_number(rows, published):
-    grid = _grid_rows(booktools.audit_table(rows, published))
+    grid = _grid_rows(audit_tables.audit_table(rows, published))
     assert grid[0][1:] == ["reading", "emulated", "emulated, ode45 tol.", "exact",
                            "exact − reading", "emulated − reading"]
     k = 1
@@ -99,7 +124,7 @@ def test_audit_table_has_a_block_per_reading_and_a_row_per_number(rows, publishe
 
 
 def test_audit_table_names_the_paper_panel_and_the_script_figure(rows, published):
-    grid = _grid_rows(booktools.audit_table(rows, published))
+    grid = _grid_rows(audit_tables.audit_table(rows, published))
     titles = [r for r in grid if isinstance(r, str) and not r.startswith("*Verdict")]
     assert titles[5] == "steering composite, end position (paper Fig. 6f, script fig. 6)"
     assert titles[6].endswith("(paper Fig. 6b, script fig. 10)")
@@ -112,7 +137,7 @@ def test_audit_table_of_an_unaudited_reading_shows_dashes(published):
     row = {"id": "new", "source": "paper text", "published": [1.0, 2.0], "emulated": None,
            "emulated_default_tol": None, "exact": None, "exact_minus_published": None,
            "emulated_minus_published": None, "verdict": "not audited"}
-    grid = _grid_rows(booktools.audit_table([row], published))
+    grid = _grid_rows(audit_tables.audit_table([row], published))
     assert grid[1] == "new (paper text)"
     assert grid[2] == ["[0]", "1.0", "-", "-", "-", "-", "-"]
     assert grid[4] == "*Verdict:* not audited."
@@ -121,7 +146,7 @@ def test_audit_table_of_an_unaudited_reading_shows_dashes(published):
 # --------------------------------------------------------------------------- gait table
 def test_gait_table_rows_and_differences():
     cmp = audit.labelled_gait_comparison()
-    lines = booktools.gait_comparison_table(cmp).splitlines()
+    lines = audit_tables.gait_comparison_table(cmp).splitlines()
     assert len(lines) == 2 + 3 * 12
     for k, r in enumerate(cmp):
         exact, emulated, diff = ([c.strip() for c in line.strip("|").split("|")]
@@ -144,7 +169,7 @@ def test_gait_table_rows_and_differences():
 
 
 def test_unexplained_lists_the_numbers_the_emulation_misses(rows, published):
-    missed = booktools.unexplained(rows, published)
+    missed = audit_tables.unexplained(rows, published)
     for m in missed:  # each misses its reading by more than half a unit of the last digit
         assert m["gap"] > 0.5 * audit.last_digit(m["published"])
         assert m["gap"] == pytest.approx(abs(m["emulated"] - m["published"]))
@@ -156,14 +181,14 @@ def test_unexplained_lists_the_numbers_the_emulation_misses(rows, published):
         assert abs(np.atleast_1d(r["emulated"])[k] - p) <= 0.5 * audit.last_digit(p) + 1e-12
     ids = {m["id"] for m in missed}
     assert "composite_end_xy" not in ids and "s13_slide_zx" in ids
-    text = booktools.unexplained_list(missed)
+    text = audit_tables.unexplained_list(missed)
     assert len(text.splitlines()) == len(missed)
 
 
 # --------------------------------------------------------------------------- slide readings
 def test_slide_readings_mirror_the_even_curves_and_keep_the_rotation(published):
     e = {x["id"]: x for x in published}
-    got = booktools.slide_readings(published)
+    got = audit_tables.slide_readings(published)
     u, v = got[0]
     assert u.tolist() == [-1.0, -0.5, 0.0, 0.5, 1.0]  # u2 = 0 once
     np.testing.assert_array_equal(v, v[::-1])
@@ -174,5 +199,5 @@ def test_slide_readings_mirror_the_even_curves_and_keep_the_rotation(published):
 
 
 def test_script_figure_reads_the_source():
-    assert booktools._script_figure("steerable live script, figure 10") == "script fig. 10"
-    assert booktools._script_figure("paper text") == "paper text"
+    assert audit_tables._script_figure("steerable live script, figure 10") == "script fig. 10"
+    assert audit_tables._script_figure("paper text") == "paper text"
