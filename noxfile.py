@@ -221,22 +221,19 @@ def ci(session: nox.Session) -> None:
     shutil.rmtree(folder, ignore_errors=True)
 
 
-#: mutmut exit codes (mutmut.stats.status_by_exit_code) counted as killed: a failing test
-#: (1, 3) or a timeout (the mutant made the tests hang: 24, 36, 152, 255, -24).
+#: mutmut exit codes counted as killed: a failing test (1, 3) or a timeout (24, 36, 152, 255, -24)
 MUTANT_KILLED = {1, 3, 24, 36, 152, 255, -24}
 
 
 @nox.session
 def mutation(session: nox.Session) -> None:
-    """Mutation testing with mutmut at nice 19, configured in pyproject.toml ([tool.mutmut]:
-    the pure modules, their fast tests, build/mutation/mutants/).
+    """Mutation testing with mutmut at nice 19, configured by [tool.mutmut] in pyproject.toml.
 
     Arguments after ``--``: dotted module names under geogait/ (default: every file of
     ``only_mutate``, such as ``mechanics.se2``), ``--sample N`` to test a seeded random
     sample of N of each module's mutants (``--seed S``, default 11), ``--jobs J`` parallel
-    mutants (default 2). PYTHONPATH is unset, so that the mutated copy is imported. Each
-    module's kill rate and survivors' diffs go to build/mutation/<module>.md, a summary to
-    build/mutation/summary.json.
+    mutants (default 2). PYTHONPATH is unset, so that the mutated copy is imported. Kill rate
+    and survivors' diffs go to build/mutation/<module>.md, a summary to summary.json there.
     """
     import tomllib
 

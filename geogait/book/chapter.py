@@ -354,7 +354,7 @@ class Chapter:
         return self.publisher.animations
 
     def figure(self, fig, name: str, key: str) -> list:
-        """Publish ``fig`` (:meth:`FigurePublisher.__call__`)."""
+        """Publish ``fig`` with the :class:`FigurePublisher` (saved, glued under ``key``, closed)."""
         return self.publisher(fig, name, key)
 
     def animation(self, trajectory, name: str, key: str, stances=None, **options):

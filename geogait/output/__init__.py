@@ -1,2 +1,2 @@
-"""Output: what is drawn where, as arrays (:mod:`.geometry`, numpy only), the scenario
-catalogue (:mod:`.scenarios`), and rerun recordings with their sidecars (:mod:`.recording`)."""
+"""Output: what is drawn where, as arrays (:mod:`.geometry`, numpy only), the scenarios
+(:mod:`.scenario`, :mod:`.scenarios`), and rerun recordings (:mod:`.rerun_log`, :mod:`.recording`)."""
