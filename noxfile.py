@@ -279,7 +279,7 @@ def mutation(session: nox.Session) -> None:
                            "other": len(other), "kill_rate": round(rate, 4), "survivors": survived}
         summary_path.write_text(json.dumps(summary, indent=1) + "\n")
         report = mutants.parent / f"{module}.md"
-        report.write_text(f"# mutmut on geogait/{paths[module]}\n\n```json\n"
+        report.write_text(f"# mutmut on {paths[module]}\n\n```json\n"
                           f"{json.dumps(summary[module] | {'other': other}, indent=1)}\n```\n\n"
                           f"## survivors\n\n```diff\n{diffs}```\n")
         session.log(f"{module}: {len(killed)} of {len(killed) + len(survived)} killed "
