@@ -1,52 +1,9 @@
-"""The geogait command line: ``python -m geogait <command> ...``.
-
-Commands
---------
-``displacement``
-    Net displacement per cycle (and over N cycles) of one two-beat gait, each subgait's
-    displacement, the paper's sum approximation (paper eq. 11) and the turning radius
-    (paper eq. 16).
-``field``
-    A displacement field over the scaling or sliding subspace, written to CSV or NPZ.
-``trajectory``
-    A sampled trajectory (body pose, leg angles, contacts) of one gait or of the labelled
-    steering composite, written to CSV.
-``gaits``
-    The labelled gaits 1-15 of ``data/gaits.json``.
-``audit``
-    Every published reading beside the emulated and the exact value (:mod:`geogait.audit.published`).
-``record``, ``replay``
-    Rerun recordings (:mod:`geogait.cli.record`).
-``schedule``, ``inverse``, ``follow``
-    Gain schedules, inverse gait design and path following (:mod:`geogait.cli.planning`).
-
-Every command has ``--help``. Every command reports errors the same way (:data:`EXIT_CODES`,
-also shown by ``--help``): one line ``geogait: error: <message>`` on stderr.
-
-Shared machinery (every subcommand gets it by being added to :func:`build_parser`'s
-sub-parsers and by raising, never printing, its errors)
---------------------------------------------------------------------------------
-* :class:`Parser` -- the parser class of the program and of every sub-parser added to it:
-  an argument error is one line and exit status 2, and negative numbers in any notation
-  (``-1``, ``-.5``, ``-1e-1``, ``-inf``) are values, never mistaken for options.
-* :func:`number` -- the ``type=`` of every numeric option: a finite float; anything else
-  is an argument error naming the option.
-* :func:`count` -- ``type=count(lo, hi)`` for whole numbers with bounds (a grid size, a
-  number of samples, a port): the bound is in the message, so that work a request may ask
-  for is bounded before any is done (:data:`geogait.gaits.fields.MAX_GRID`,
-  :data:`geogait.gaits.trajectory.MAX_SAMPLES`).
-* :func:`check_out_path` -- call it on an ``--out`` before computing: a missing or
-  read-only folder, or a path that is a folder, is a bad argument (exit 2) naming the
-  user's path.
-* :func:`write_output` -- writes a file atomically (``geogait._io.atomic_write``: a hidden
-  ``.NAME.PID.HEX.geogait-partial`` renamed into place, the user's umask, stale partial
-  files of killed runs removed); an OS error while writing names the user's path (exit 1).
-* :func:`main` -- the one error path: a :class:`~geogait.errors.GeogaitError` is a bad
-  argument or input (exit 2), an ``OSError`` a file that could not be read or written
-  (exit 1), Ctrl-C (SIGINT) stops with one line and exit 130 (no traceback; temporary
-  files are removed).  Library messages that name an API keyword (``API_TO_CLI``) are
-  shown with the command's flag instead, or without the hint where the command has no
-  such flag.
+"""The geogait command line, ``python -m geogait <command> ...``: :func:`build_parser` and
+:func:`main`, the one error path, and the gait commands (``displacement``, ``field``,
+``trajectory``, ``gaits``, ``audit``); ``record``/``replay``, ``mobility``/``sweep`` and
+``schedule``/``inverse``/``follow`` are in :mod:`.record`, :mod:`.mobility` and
+:mod:`.planning`, what they share in :mod:`.common`. Every command has ``--help``; the
+book's API page (The command line) describes them, their errors and exit statuses.
 
 >>> main(["displacement", "--scale", "1", "1", "--json"])  # doctest: +ELLIPSIS
 {"gait": "trot", ...}
@@ -74,7 +31,7 @@ from geogait.gaits import GAIT_PAIRS, MAX_SAMPLES, SIGMA, T0, TwoBeatGait
 from geogait.cli.common import (
     API_TO_CLI, EXIT_CODES, PROG, PROGRESS_GAITS, Parser, clean_zero, format_pose, json_float,
     write_csv, add_gait_args, check_out_path, count, parse_labels,
-    write_output,
+    subcommand, write_output,
 )
 
 __all__ = ["main", "build_parser", "displacement_report", "AUDIT_KEYS"]
@@ -215,7 +172,7 @@ AUDIT_KEYS = ("id", "published", "emulated", "emulated_default_tol", "exact", "v
 
 
 def cmd_audit(args) -> int:
-    from geogait import audit
+    from geogait.audit import emulation as audit
 
     n = len(audit.load_published(args.published))
     print(f"auditing {n} published readings (emulated, at ode45 tolerances, exact) ...",
@@ -245,57 +202,58 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"geogait {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    p = sub.add_parser("displacement", help="net displacement, subgaits, turning radius of a gait",
-                       description="Net displacement per cycle (x, y, theta in the starting body "
-                       "frame) of a two-beat gait, also over N cycles; each subgait's displacement; "
-                       "the paper's sum approximation; the turning radius (inf: no rotation).")
-    add_gait_args(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=cmd_displacement)
+    with subcommand(sub, "displacement", cmd_displacement,
+            help="net displacement, subgaits, turning radius of a gait",
+            description="Net displacement per cycle (x, y, theta in the starting body "
+            "frame) of a two-beat gait, also over N cycles; each subgait's displacement; "
+            "the paper's sum approximation; the turning radius (inf: no rotation).",
+            json=True) as p:
+        add_gait_args(p)
 
-    p = sub.add_parser("field", help="displacement field over the scaling or sliding subspace",
-                       description="Write the net displacement per cycle over a grid of the "
-                       "scaling inputs (u1_a, u1_b) with fixed slides (--slide, default 0 0), or "
-                       "of the sliding inputs (u2_a, u2_b) with fixed scalings (--scale, default "
-                       "1 1). CSV columns: u_a,u_b,x,y,theta; NPZ arrays a, b (grid, indexing "
-                       "ij), z, z_sum and a JSON 'metadata' string.")
-    add_gait_args(p, scale=None, slide=None, cycles=None)
-    p.add_argument("--subspace", choices=["scaling", "sliding"], default="scaling")
-    p.add_argument("--grid", type=count(2, control.MAX_GRID, "points per axis"), default=41,
-                   help=f"points per axis over [-1, 1], 2 to {control.MAX_GRID} (default 41)")
-    p.add_argument("--out", required=True, help="output file, .csv or .npz (written atomically; "
-                   "its folder must exist)")
-    p.set_defaults(func=cmd_field)
+    with subcommand(sub, "field", cmd_field,
+            help="displacement field over the scaling or sliding subspace",
+            description="Write the net displacement per cycle over a grid of the "
+            "scaling inputs (u1_a, u1_b) with fixed slides (--slide, default 0 0), or "
+            "of the sliding inputs (u2_a, u2_b) with fixed scalings (--scale, default "
+            "1 1). CSV columns: u_a,u_b,x,y,theta; NPZ arrays a, b (grid, indexing "
+            "ij), z, z_sum and a JSON 'metadata' string.") as p:
+        add_gait_args(p, scale=None, slide=None, cycles=None)
+        p.add_argument("--subspace", choices=["scaling", "sliding"], default="scaling")
+        p.add_argument("--grid", type=count(2, control.MAX_GRID, "points per axis"), default=41,
+                       help=f"points per axis over [-1, 1], 2 to {control.MAX_GRID} (default 41)")
+        p.add_argument("--out", required=True, help="output file, .csv or .npz (written atomically; "
+                       "its folder must exist)")
 
-    p = sub.add_parser("trajectory", help="sampled trajectory of a gait or the steering composite",
-                       description="Write a sampled trajectory as CSV with columns tau, cycle, x, "
-                       "y, theta, alpha_1..4, contact_1..4 (1 = foot pinned). With --labels, the "
-                       "labelled gaits in order, each for its cycles (Fig. 6f).")
-    add_gait_args(p)
-    p.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples per cycle"), default=200,
-                   help=f"samples per cycle (default 200; at most {MAX_SAMPLES} samples in all)")
-    p.add_argument("--labels", type=parse_labels, default=None, metavar="LIST",
-                   help="labelled gaits to chain instead, e.g. 4-15")
-    p.add_argument("--out", default=None, help="output CSV (default: standard output)")
-    p.set_defaults(func=cmd_trajectory)
+    with subcommand(sub, "trajectory", cmd_trajectory,
+            help="sampled trajectory of a gait or the steering composite",
+            description="Write a sampled trajectory as CSV with columns tau, cycle, x, "
+            "y, theta, alpha_1..4, contact_1..4 (1 = foot pinned). With --labels, the "
+            "labelled gaits in order, each for its cycles (Fig. 6f).") as p:
+        add_gait_args(p)
+        p.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples per cycle"), default=200,
+                       help=f"samples per cycle (default 200; at most {MAX_SAMPLES} samples in all)")
+        p.add_argument("--labels", type=parse_labels, default=None, metavar="LIST",
+                       help="labelled gaits to chain instead, e.g. 4-15")
+        p.add_argument("--out", default=None, help="output CSV (default: standard output)")
 
-    p = sub.add_parser("gaits", help="list the labelled gaits of data/gaits.json",
-                       description="List the paper's labelled gaits 1-15 (data/gaits.json).")
-    p.add_argument("--json", action="store_true", help="print the records as JSON")
-    p.set_defaults(func=cmd_gaits)
+    with subcommand(sub, "gaits", cmd_gaits,
+            help="list the labelled gaits of data/gaits.json",
+            description="List the paper's labelled gaits 1-15 (data/gaits.json).",
+            json="print the records as JSON") as p:
+        pass
 
-    p = sub.add_parser("audit", help="published readings beside the emulated and exact values",
-                       description="Each reading of the paper's published values (read from the "
-                       "authors' saved outputs) beside the value the authors' bookkeeping gives "
-                       "(emulated, exact integration), the same at MATLAB ode45's default "
-                       "tolerances, the exact value, and a one-line verdict.")
-    p.add_argument("--json", action="store_true",
-                   help="print a JSON list, one object per reading with the keys "
-                   + ", ".join(AUDIT_KEYS))
-    p.add_argument("--published", default=None, metavar="FILE",
-                   help="a file of published readings laid out like data/published_values.json "
-                   "(default: that file, the paper's readings with their provenance)")
-    p.set_defaults(func=cmd_audit)
+    with subcommand(sub, "audit", cmd_audit,
+            help="published readings beside the emulated and exact values",
+            description="Each reading of the paper's published values (read from the "
+            "authors' saved outputs) beside the value the authors' bookkeeping gives "
+            "(emulated, exact integration), the same at MATLAB ode45's default "
+            "tolerances, the exact value, and a one-line verdict.") as p:
+        p.add_argument("--json", action="store_true",
+                       help="print a JSON list, one object per reading with the keys "
+                       + ", ".join(AUDIT_KEYS))
+        p.add_argument("--published", default=None, metavar="FILE",
+                       help="a file of published readings laid out like data/published_values.json "
+                       "(default: that file, the paper's readings with their provenance)")
 
     from geogait.cli import mobility as cli_mobility
     from geogait.cli import planning as cli_planning

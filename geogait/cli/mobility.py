@@ -1,14 +1,6 @@
-"""The ``mobility`` and ``sweep`` sub-commands of ``python -m geogait`` (issue 12).
-
-``geogait/cli.py`` calls :func:`add_parsers` on its sub-parsers; each handler returns the
-exit status or raises :class:`~geogait.errors.GeogaitError`, which ``geogait.cli.main``
-reports on its one error path (one line, exit status 2).
-
-* ``mobility [--body aspect=A,hind_ratio=H,hip_angle=P] [--gait trot] [--json]`` -- the
-  mobility metrics of one body (:func:`geogait.mobility.metrics`);
-* ``sweep [--grid N] [--angles M] [--gaits trot,bound] [--workers K | --scheduler ADDRESS]
-  --out FILE`` -- the sweep over body shapes on Dask (:func:`geogait.mobility.sweep.sweep`); rerun
-  the same command to resume an interrupted sweep.
+"""The ``mobility`` (:func:`geogait.mobility.metrics`) and ``sweep``
+(:func:`geogait.mobility.sweep.sweep`; rerun it to resume) sub-commands; each handler
+returns the exit status or raises, and :func:`geogait.cli.main.main` reports the error.
 
 >>> import argparse
 >>> p = argparse.ArgumentParser(prog="geogait"); sub = p.add_subparsers()
@@ -24,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 
+from geogait.cli.common import count, subcommand
 from geogait.errors import InputRangeError, UnknownNameError
 from geogait.gaits import GAIT_PAIRS
 
@@ -109,51 +102,35 @@ def cmd_sweep(args) -> int:
     return 0
 
 
-def _at_least(lo):
-    import argparse
-
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number; got {text!r}") from None
-        if v < lo:
-            raise argparse.ArgumentTypeError(f"must be at least {lo}; got {v}")
-        return v
-    return parse
-
-
 def add_parsers(subparsers) -> None:
     """Add the ``mobility`` and ``sweep`` sub-commands to an ``argparse`` sub-parsers object."""
-    p = subparsers.add_parser(
-        "mobility", help="mobility metrics of one body and one gait",
-        description="Mobility metrics (geogait.mobility.metrics) of one sprawled quadruped "
-        "and one two-beat gait: fastest forward, backward and sideways motion per cycle, "
-        "anisotropy, steering authority, tightest turning radius, pure-translation flow "
-        "times. The body is the fiducial one unless --body changes its parameters.")
-    p.add_argument("--body", default="", metavar="KEY=VALUE,...",
-                   help=f"body parameters, e.g. aspect=1,hind_ratio=1.5,hip_angle=0 (keys: "
-                   f"{', '.join(_BODY_KEYS)})")
-    p.add_argument("--gait", default="trot", choices=sorted(GAIT_PAIRS))
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=cmd_mobility)
+    with subcommand(subparsers, "mobility", cmd_mobility,
+            help="mobility metrics of one body and one gait",
+            description="Mobility metrics (geogait.mobility.metrics) of one sprawled quadruped "
+            "and one two-beat gait: fastest forward, backward and sideways motion per cycle, "
+            "anisotropy, steering authority, tightest turning radius, pure-translation flow "
+            "times. The body is the fiducial one unless --body changes its parameters.",
+            json=True) as p:
+        p.add_argument("--body", default="", metavar="KEY=VALUE,...",
+                       help=f"body parameters, e.g. aspect=1,hind_ratio=1.5,hip_angle=0 (keys: "
+                       f"{', '.join(_BODY_KEYS)})")
+        p.add_argument("--gait", default="trot", choices=sorted(GAIT_PAIRS))
 
-    p = subparsers.add_parser(
-        "sweep", help="the mobility sweep over body shapes, on Dask",
-        description="Sweep the mobility metrics over aspect ratio and hind/front leg ratio "
-        "(2^linspace(-1, 1, N) each) and hip angle (linspace(-pi/6, pi/6, M)) on a Dask "
-        "LocalCluster (one worker per core by default) or an existing scheduler. Finished "
-        "cells are cached beside --out; rerun the same command to resume.")
-    p.add_argument("--grid", type=_at_least(1), default=41,
-                   help="values per ratio axis (default 41)")
-    p.add_argument("--angles", type=_at_least(1), default=5,
-                   help="hip angles (default 5)")
-    p.add_argument("--gaits", default="trot,bound", help="comma-separated (default trot,bound)")
-    w = p.add_mutually_exclusive_group()
-    w.add_argument("--workers", type=_at_least(1), default=None,
-                   help="LocalCluster worker processes (default: one per core)")
-    w.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="address of an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--out", required=True, help="result JSON file (written atomically)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(func=cmd_sweep)
+    with subcommand(subparsers, "sweep", cmd_sweep,
+            help="the mobility sweep over body shapes, on Dask",
+            description="Sweep the mobility metrics over aspect ratio and hind/front leg ratio "
+            "(2^linspace(-1, 1, N) each) and hip angle (linspace(-pi/6, pi/6, M)) on a Dask "
+            "LocalCluster (one worker per core by default) or an existing scheduler. Finished "
+            "cells are cached beside --out; rerun the same command to resume.") as p:
+        p.add_argument("--grid", type=count(1), default=41,
+                       help="values per ratio axis (default 41)")
+        p.add_argument("--angles", type=count(1), default=5,
+                       help="hip angles (default 5)")
+        p.add_argument("--gaits", default="trot,bound", help="comma-separated (default trot,bound)")
+        w = p.add_mutually_exclusive_group()
+        w.add_argument("--workers", type=count(1), default=None,
+                       help="LocalCluster worker processes (default: one per core)")
+        w.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="address of an existing Dask scheduler, e.g. tcp://host:8786")
+        p.add_argument("--out", required=True, help="result JSON file (written atomically)")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
