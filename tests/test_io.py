@@ -9,15 +9,21 @@ The kill -9 test kills a real writer process, which cannot clean up after itself
 from __future__ import annotations
 
 import errno
+import json
+import math
 import os
 import re
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import geogait as gg
+from geogait._json import plain
 from geogait._io import (
     PARTIAL_SUFFIX,
     atomic_paths,
@@ -282,3 +288,53 @@ def test_check_out_path_says_why_the_folder_takes_no_file(tmp_path, monkeypatch,
     with pytest.raises(gg.OutputPathError,
                        match=rf"cannot write .*f\.csv: the folder .* {why} \("):
         check_out_path(tmp_path / "f.csv")
+
+
+# ---------------------------------------------------------------- strict JSON (geogait._json)
+_leaf = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.text(max_size=4),
+                  st.floats(allow_nan=True, allow_infinity=True),
+                  st.floats(allow_nan=True, allow_infinity=True).map(np.float64),
+                  st.integers(-100, 100).map(np.int64), st.booleans().map(np.bool_))
+_tree = st.recursive(
+    _leaf,
+    lambda kids: st.one_of(
+        st.lists(kids, max_size=4), st.lists(kids, max_size=3).map(tuple),
+        st.dictionaries(st.one_of(st.text(max_size=3), st.integers(0, 9)), kids, max_size=3),
+        st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4).map(np.array)),
+    max_leaves=12)
+
+
+def _finite_floats(v):
+    if isinstance(v, dict):
+        return all(isinstance(k, str) and _finite_floats(x) for k, x in v.items())
+    if isinstance(v, list):
+        return all(_finite_floats(x) for x in v)
+    if isinstance(v, float):
+        return math.isfinite(v)
+    return v is None or type(v) in (bool, int, str)
+
+
+@given(_tree)
+def test_plain_gives_strict_json_of_plain_python_values(v):
+    out = plain(v)
+    assert _finite_floats(out)
+    json.dumps(out, allow_nan=False)
+    assert plain(out) == out                     # idempotent: plain values pass unchanged
+
+
+@given(_tree)
+def test_plain_numpy_raw_is_the_book_numbers_rule(v):
+    """numpy_raw keeps a numpy scalar's .item() as it is: the rule of book.tools' numbers."""
+    from geogait.book import tools
+
+    if not hasattr(tools, "_plain"):
+        pytest.skip("book.tools calls geogait._json.plain now")
+    a, b = json.dumps(plain(v, numpy_raw=True)), json.dumps(tools._plain(v))
+    assert a == b
+
+
+def test_plain_float_rule():
+    assert plain([math.nan, math.inf, -math.inf, np.float64(-math.inf), 1.0]) == [
+        None, "inf", "-inf", "-inf", 1.0]
+    assert plain({1: np.array([[1, 2]])}) == {"1": [[1, 2]]}
+    assert type(plain(np.float32(0.25))) is float and type(plain(np.int64(3))) is int

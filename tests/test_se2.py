@@ -122,6 +122,27 @@ def test_wrap_sends_minus_pi_to_plus_pi():
     assert abs(se2.wrap(3 * PI / 2) + PI / 2) < 1e-15
 
 
+@given(st.floats(-40.0, 40.0, allow_nan=False))
+def test_the_three_wraps_agree_up_to_their_conventions(x):
+    """unwind and wrap_mod are wrap in their own conventions; floats stay floats, and the
+    scalar path gives the bits of the array path (the callers' inline copies)."""
+    u, m, w = se2.unwind(x), se2.wrap_mod(x), float(se2.wrap(x))
+    assert type(u) is float and type(m) is float
+    assert -PI <= u <= PI and -PI <= m < PI
+    for v in (u, m):
+        assert abs(se2.wrap(v - w)) < 1e-12
+    assert se2.unwind(np.array([x]))[0] == u and se2.wrap_mod(np.array([x]))[0] == m
+    assert u == x - 2 * PI * round(x / (2 * PI))
+    assert m == (x + PI) % (2 * PI) - PI
+
+
+def test_the_wraps_at_the_branch_ends():
+    assert se2.wrap_mod(PI) == -PI and se2.wrap_mod(-PI) == -PI
+    assert se2.unwind(PI) == PI and se2.unwind(-PI) == -PI      # round half to even
+    assert se2.unwind(3 * PI) == -PI
+    assert se2.unwind(np.array([[0.1, 7.0]])).shape == (1, 2)
+
+
 # ---------------------------------------------------------------- exp and log
 @given(pose)
 def test_exp_of_log_is_identity_map(g):

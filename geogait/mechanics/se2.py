@@ -31,6 +31,8 @@ from geogait.errors import InputRangeError, ShapeInputError
 
 __all__ = [
     "wrap",
+    "unwind",
+    "wrap_mod",
     "rot",
     "compose",
     "inverse",
@@ -77,6 +79,37 @@ def wrap(theta):
     t = finite(theta, "theta")
     w = np.arctan2(np.sin(t), np.cos(t))
     return np.where(w == -np.pi, np.pi, w)
+
+
+def unwind(x):
+    """Wrap by rounding, ``x - 2 pi round(x / 2 pi)``: ``[-pi, pi]``, exact for ``|x| < pi``.
+
+    The convention of the schedule's and the planner's plain-float kernels (their bits depend
+    on it; it differs from :func:`wrap` in the last bit for some angles).  A float stays a
+    float (Python's ``round``), anything else is an array (``np.round``); both round half to
+    even.  No input checks: it is an inner-loop kernel.
+
+    >>> unwind(3 * np.pi / 2) == -np.pi / 2, unwind(np.array([0.5, 7.0])).round(6)
+    (True, array([0.5     , 0.716815]))
+    """
+    if isinstance(x, float):
+        return x - 2 * math.pi * round(x / (2 * math.pi))
+    x = np.asarray(x, dtype=float)
+    return x - 2 * np.pi * np.round(x / (2 * np.pi))
+
+
+def wrap_mod(x):
+    """Wrap by the modulo, ``(x + pi) % 2 pi - pi``: ``[-pi, pi)``.
+
+    The convention of the fast level-curve walk (:mod:`geogait.mechanics.walk`), whose bits
+    depend on it.  A float stays a float, anything else is an array; no input checks.
+
+    >>> wrap_mod(np.pi), wrap_mod(np.array([0.5, 7.0])).round(6)
+    (-3.141592653589793, array([0.5     , 0.716815]))
+    """
+    if isinstance(x, float):
+        return (x + math.pi) % (2 * math.pi) - math.pi
+    return (np.asarray(x, dtype=float) + np.pi) % (2 * np.pi) - np.pi
 
 
 def rot(theta) -> np.ndarray:
