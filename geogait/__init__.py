@@ -50,8 +50,11 @@ from .gaits.subgaits import (
     turning_radius,
 )
 from .mechanics import se2
-from .mechanics.flows import LevelCurve, flow, integrate_stance, reference_point
-from .mechanics.stance import CriticalPoint, StancePair
+from .mechanics.contours import reference_point
+from .mechanics.flows import flow, integrate_stance
+from .mechanics.levelcurve import LevelCurve
+from .mechanics.critical import CriticalPoint
+from .mechanics.stance import StancePair
 from .mechanics.systems import Leg, System, four_bar, rigid_quadruped, sprawled_quadruped
 
 #: Subpackages that pull in matplotlib, rerun, Dask or scipy's solvers, imported on first

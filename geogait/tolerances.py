@@ -54,7 +54,7 @@ NEAR_SINGULAR = 1e-6
 LEVEL_TOL = 1e-8
 
 #: Relative F error ``|F - F0| / max(1, |F0|)`` within which a *computed* shape (a saddle
-#: from :meth:`~geogait.mechanics.stance.StancePair.critical_points`, a Newton projection onto a
+#: from :meth:`~geogait.mechanics.pair.PairGeometry.critical_points`, a Newton projection onto a
 #: requested level) counts as lying on the level ``F0``.  Both come out accurate to rounding
 #: (about 1e-15).  Tighter than :data:`LEVEL_TOL`: a level slightly off a saddle's F is a
 #: regular curve that passes the saddle by, and must not get the saddle's stopping events.

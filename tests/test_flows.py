@@ -17,8 +17,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import geogait as gg
-from geogait.mechanics import se2
-from geogait.mechanics.flows import LevelCurve, integrate_stance
+from geogait.mechanics import contours, levelcurve, se2
+from geogait.mechanics.flows import integrate_stance
+from geogait.mechanics.levelcurve import LevelCurve
 
 PI = np.pi
 QUAD = gg.rigid_quadruped()
@@ -366,7 +367,7 @@ FLOW_MESSAGES = [
     (lambda: gg.LevelCurve(None, [0.0, 0.0]), gg.ShapeInputError, r"^stance must be a StancePair"),
     (lambda: integrate_stance(1, [0.0, 0.0], 0.1), gg.ShapeInputError, r"^stance must be"),
     (lambda: gg.reference_point([], near=(0.0, 0.0)), gg.ShapeInputError, r"^stance must be"),
-    (lambda: gg.mechanics.flows.level_contours("S13"), gg.ShapeInputError, r"^stance must be"),
+    (lambda: gg.mechanics.contours.level_contours("S13"), gg.ShapeInputError, r"^stance must be"),
     (lambda: gg.LevelCurve(_S13, [[0.1, 0.2], [0.3, 0.1]]), gg.ShapeInputError,
      r"^LevelCurve needs one start shape, shaped \(2,\); got \(2, 2\)$"),
     (lambda: _CURVE.check_arc([0.0, 0.1], [0.1, 0.2, 0.3]), gg.ShapeInputError,
@@ -396,8 +397,8 @@ FLOW_MESSAGES = [
      r"^F_level must be one number"),
     (lambda: _S13.reference_point(F_level=30.0), gg.LevelSetError,
      r"^S13: no shape near \[0. 0.\] reaches the level F = 30; choose a level between"),
-    (lambda: gg.mechanics.flows.project_to_level(_S13, [0.1], 20.0), gg.ShapeInputError, r"^alpha must"),
-    (lambda: gg.mechanics.flows.project_to_level(_S13, [0.1, 0.2], "x"), gg.ShapeInputError, r"^F0 must"),
+    (lambda: gg.mechanics.levelcurve.project_to_level(_S13, [0.1], 20.0), gg.ShapeInputError, r"^alpha must"),
+    (lambda: gg.mechanics.levelcurve.project_to_level(_S13, [0.1, 0.2], "x"), gg.ShapeInputError, r"^F0 must"),
 ]
 
 
@@ -439,7 +440,6 @@ def test_reference_point_returns_the_zero_of_the_theta_panel_nearest_to_near():
     ``near`` beside either one, that one is returned."""
     from scipy.optimize import brentq
 
-    from geogait.mechanics import flows
 
     st = gg.rigid_quadruped().stance(1, 2)
     level = float(st.F(np.array([0.028, 1.081])))
@@ -447,7 +447,7 @@ def test_reference_point_returns_the_zero_of_the_theta_panel_nearest_to_near():
     for root in (np.array([a, a]), np.array([-a, -a])):
         assert abs(st.panel(root)[2]) < 1e-9 and st.in_window(root)
         for off in ([0.05, -0.05], [-0.04, 0.06]):
-            got = flows.reference_point(st, F_level=level, near=root + off)
+            got = contours.reference_point(st, F_level=level, near=root + off)
             assert np.allclose(got, root, atol=1e-9)
             assert abs(st.F(got) - level) < 1e-9
 
@@ -483,11 +483,10 @@ def _grid_crossings(st, level, grid):
 
 @pytest.mark.parametrize("pair", [(1, 3), (1, 2)])
 def test_level_contours_trace_every_piece_of_each_level_once(pair):
-    from geogait.mechanics import flows
 
     st = gg.rigid_quadruped().stance(*pair)
     n_levels, grid = 5, 15
-    c = flows.level_contours(st, n_levels=n_levels, n_points=300, grid=grid)
+    c = contours.level_contours(st, n_levels=n_levels, n_points=300, grid=grid)
     lim = st.limits()
     assert c.name == st.name and np.array_equal(c.limits, lim)
     # the levels: evenly spaced inside the range of F on the grid x grid sample
@@ -531,10 +530,9 @@ def test_flow_of_many_start_shapes_is_each_start_flowed():
 @pytest.mark.parametrize("kw, name", [({"n_levels": 0}, "n_levels"), ({"n_points": 1}, "n_points"),
                                       ({"grid": 1}, "grid")])
 def test_contour_counts_below_their_minimum_are_refused_by_name(kw, name):
-    from geogait.mechanics import flows
 
     with pytest.raises(gg.InputRangeError, match=rf"^{name} must be between \d+ and"):
-        flows.check_contour_counts(**{"n_levels": 4, "n_points": 50, "grid": 21, **kw})
+        contours.check_contour_counts(**{"n_levels": 4, "n_points": 50, "grid": 21, **kw})
 
 
 def test_reference_point_on_an_open_separatrix_arc():
@@ -544,15 +542,14 @@ def test_reference_point_on_an_open_separatrix_arc():
     bisection along the diagonal."""
     from scipy.optimize import brentq
 
-    from geogait.mechanics import flows
 
     st = QUAD.stance(1, 3)
     saddle = [c for c in st.critical_points() if c.kind == "saddle"][0]
     assert saddle.F == pytest.approx(8.0, abs=1e-9)
-    start = flows.project_to_level(st, np.array([0.3, -0.4]), 8.0, steps=30)
+    start = levelcurve.project_to_level(st, np.array([0.3, -0.4]), 8.0, steps=30)
     assert not LevelCurve(st, start).closed and abs(st.panel(start)[2]) > 0.1
     a = brentq(lambda t: float(st.F(np.array([t, t]))) - 8.0, -PI / 2, 0.0, xtol=1e-15)
-    got = flows.reference_point(st, F_level=8.0, near=[0.3, -0.4])
+    got = contours.reference_point(st, F_level=8.0, near=[0.3, -0.4])
     assert np.allclose(got, [a, a], atol=1e-9)
     assert abs(st.panel(got)[2]) < 1e-10
 
@@ -568,14 +565,14 @@ def _line(direction):
 def test_arc_window_of_an_open_arc_ends_at_the_swing_limits():
     st = QUAD.stance(1, 3)
     lim = st.limits()
-    lo, hi = gg.mechanics.flows.arc_window(_line((1.0, 0.0)), st, np.zeros(2), ends=(-5.0, 5.0))
+    lo, hi = gg.mechanics.levelcurve.arc_window(_line((1.0, 0.0)), st, np.zeros(2), ends=(-5.0, 5.0))
     assert lo == pytest.approx(lim[0, 0], abs=1e-12)
     assert hi == pytest.approx(lim[0, 1], abs=1e-12)
     # an arc that stays inside is bounded by its own ends
-    assert gg.mechanics.flows.arc_window(_line((0.0, 1.0)), st, np.zeros(2), ends=(-0.25, 0.5)) == (
+    assert gg.mechanics.levelcurve.arc_window(_line((0.0, 1.0)), st, np.zeros(2), ends=(-0.25, 0.5)) == (
         -0.25, 0.5)
     # a start outside the window has no window
-    assert gg.mechanics.flows.arc_window(_line((1.0, 0.0)), st, lim[:, 1] + 0.1, ends=(-1, 1)) == (0, 0)
+    assert gg.mechanics.levelcurve.arc_window(_line((1.0, 0.0)), st, lim[:, 1] + 0.1, ends=(-1, 1)) == (0, 0)
 
 
 def test_arc_window_of_a_closed_curve_is_its_first_exits_either_way():
@@ -586,18 +583,18 @@ def test_arc_window_of_a_closed_curve_is_its_first_exits_either_way():
         return lambda s: r * np.stack([np.cos(np.atleast_1d(s)), np.sin(np.atleast_1d(s))],
                                       -1) - (r, 0.0)
 
-    small = gg.mechanics.flows.arc_window(circle(0.3), st, np.zeros(2), period=2 * PI)
+    small = gg.mechanics.levelcurve.arc_window(circle(0.3), st, np.zeros(2), period=2 * PI)
     assert small == (-np.inf, np.inf)
     r = 2.0                         # leaves the window at alpha_2 = +-lim, back after a period
-    lo, hi = gg.mechanics.flows.arc_window(circle(r), st, np.zeros(2), period=2 * PI)
+    lo, hi = gg.mechanics.levelcurve.arc_window(circle(r), st, np.zeros(2), period=2 * PI)
     assert hi == pytest.approx(np.arcsin(lim[1, 1] / r), abs=1e-12)
     assert lo == pytest.approx(np.arcsin(lim[1, 0] / r), abs=1e-12)
 
 
 def test_contour_counts_accept_their_minimum_of_two_points():
-    assert gg.mechanics.flows.check_contour_counts(1, 2, 2) == (1, 2, 2)
+    assert gg.mechanics.contours.check_contour_counts(1, 2, 2) == (1, 2, 2)
     with pytest.raises(gg.InputRangeError, match="n_points"):
-        gg.mechanics.flows.check_contour_counts(1, 1, 2)
+        gg.mechanics.contours.check_contour_counts(1, 1, 2)
 
 
 def test_flow_of_no_start_checks_its_times_by_name():
@@ -620,8 +617,8 @@ def test_integrate_stance_names_a_start_outside_the_window():
 
 
 def test_a_level_curve_that_never_closes_says_so(monkeypatch):
-    monkeypatch.setattr(gg.mechanics.flows, "_PIECE", 0.05)
-    monkeypatch.setattr(gg.mechanics.flows, "_MAX_ARC", 0.1)
+    monkeypatch.setattr(gg.mechanics.levelcurve, "_PIECE", 0.05)
+    monkeypatch.setattr(gg.mechanics.levelcurve, "_MAX_ARC", 0.1)
     with pytest.raises(gg.SingularShapeError, match=r"\bneither closed nor met a singular shape\b"):
         LevelCurve(gg.rigid_quadruped().stance(1, 3), (0.3, -0.5))
 
@@ -634,7 +631,7 @@ def test_contour_levels_near_a_saddle_are_skipped():
     span = fmax - fmin
     for n in (4, 9):                # each has one evenly spaced level within 1 % of F = 8
         assert np.min(np.abs(np.linspace(fmin, fmax, n + 2) - 8.0)) < 0.01 * span
-        c = gg.mechanics.flows.level_contours(st, n_levels=n, n_points=50, grid=41)
+        c = gg.mechanics.contours.level_contours(st, n_levels=n, n_points=50, grid=41)
         assert len(set(c.levels)) == n - 1, (n, set(c.levels))
         assert np.min(np.abs(np.asarray(c.levels) - 8.0)) >= 0.01 * span
 
@@ -647,7 +644,7 @@ def test_integrate_stance_names_a_bad_start_pose():
 def test_a_level_curve_solved_in_short_pieces_is_the_same_curve(monkeypatch):
     st = QUAD.stance(1, 3)
     whole = LevelCurve(st, (0.3, -0.5))
-    monkeypatch.setattr(gg.mechanics.flows, "_PIECE", 0.7)   # many restarts round one period
+    monkeypatch.setattr(gg.mechanics.levelcurve, "_PIECE", 0.7)   # many restarts round one period
     pieces = LevelCurve(st, (0.3, -0.5))
     assert pieces.period == pytest.approx(whole.period, rel=0, abs=1e-9)
     s = np.linspace(0.0, whole.period, 97)
@@ -675,7 +672,7 @@ def test_a_level_curve_that_wraps_the_torus_shifts_by_one_turn_per_period():
 
 
 def test_contours_list_their_singular_shapes_as_points():
-    c = gg.mechanics.flows.level_contours(QUAD.stance(1, 2), n_levels=2, n_points=20, grid=21)
+    c = gg.mechanics.contours.level_contours(QUAD.stance(1, 2), n_levels=2, n_points=20, grid=21)
     assert c.singular.ndim == 2 and c.singular.shape[1] == 2
 
 
@@ -688,6 +685,6 @@ def test_a_contour_level_just_beyond_one_percent_of_a_saddle_is_kept():
     st = QUAD.stance(1, 3)          # saddle at F = 8, window F from 4 to 23.31: span 19.31
     fmin, fmax = _F_range_on_grid(st, 41)
     span = fmax - fmin
-    c = gg.mechanics.flows.level_contours(st, n_levels=31, n_points=20, grid=41)
+    c = gg.mechanics.contours.level_contours(st, n_levels=31, n_points=20, grid=41)
     near = np.min(np.abs(np.asarray(c.levels) - 8.0))
     assert 0.0105 * span < near < 0.0135 * span   # 1.16 % of the span away: kept

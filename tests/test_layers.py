@@ -17,17 +17,13 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "geogait"
 #: Layer of each top-level part of the package (a module or a subpackage).
 LAYERS = {
-    "_version": 0, "errors": 0, "tolerances": 0, "_arrays": 0, "_io": 0,
+    "_version": 0, "errors": 0, "tolerances": 0, "_arrays": 0, "_io": 0, "_json": 0,
     "mechanics": 1, "gaits": 2, "design": 3, "mobility": 3, "audit": 3,
     "output": 4, "plotting": 5, "book": 6, "cli": 7, "__main__": 8, "__init__": 8,
 }
 SIBLINGS = {"design", "mobility", "audit"}
 #: Edges (importer, imported) that break a rule today, with the reason. Each is a debt.
 ALLOWED = {
-    ("geogait.mechanics.stance", "geogait.mechanics.flows"):
-        "StancePair.flow/level_set/level_contours/reference_point delegate to flows",
-    ("geogait.mechanics.stance", "geogait.mechanics.systems"):
-        "StancePair checks its system's type",
     ("geogait.gaits.control", "geogait.design.schedule"):
         "scaling_field of the fiducial trot uses the schedule's separable kernel",
 }

@@ -1,7 +1,7 @@
 """Tests of what the figures, animations and recordings draw.
 
 The drawn geometry (geogait.output.geometry, numpy only), the contour lines of F
-(geogait.mechanics.flows.level_contours, cached on the stance pair) and the shared drawing
+(geogait.mechanics.contours.level_contours, cached on the stance pair) and the shared drawing
 functions, checked against the library's own quantities and the paper's geometry.
 """
 

@@ -460,8 +460,8 @@ def test_each_bad_argument_of_a_stance_pair_gets_its_named_error_and_message(k):
 
 
 def test_the_seed_limit_is_inclusive(monkeypatch):
-    import geogait.mechanics.stance as stance_mod
-    monkeypatch.setattr(stance_mod, "MAX_SEEDS", 8)
+    import geogait.mechanics.critical as critical_mod
+    monkeypatch.setattr(critical_mod, "MAX_SEEDS", 8)
     assert _S.critical_points(seeds=8)  # at the limit
     with pytest.raises(gg.InputRangeError, match="between 1 and 8"):
         _S.critical_points(seeds=9)
@@ -487,7 +487,7 @@ def test_coincident_feet_are_the_two_circle_intersections(length, hips):
     F = 0 (a minimum); computed here from the circles, not from the library's formula."""
     legs = tuple(gg.Leg(h, length, (-PI, PI)) for h in hips)
     st = gg.System(legs, "two legs").stance(1, 2)
-    got = st._coincident_feet()
+    got = gg.mechanics.critical.coincident_feet(st)
     assert len(got) == 2 and np.linalg.norm(wrapped(got[0] - got[1])) > 1e-3
     for a in got:
         p = st.foot_positions(a)
@@ -506,7 +506,7 @@ def test_coincident_feet_are_the_two_circle_intersections(length, hips):
 
 def test_coincident_feet_of_circles_that_miss_are_none():
     legs = (gg.Leg((2.0, 0.0, 0.0), 0.5), gg.Leg((-2.0, 0.0, PI), 0.5))
-    assert gg.System(legs, "apart").stance(1, 2)._coincident_feet() == []
+    assert gg.mechanics.critical.coincident_feet(gg.System(legs, "apart").stance(1, 2)) == []
 
 
 @pytest.mark.parametrize("method", ["F", "grad_F", "hess_F", "foot_positions", "in_window",
@@ -522,7 +522,7 @@ def test_critical_points_need_at_least_one_seed():
     with pytest.raises(gg.InputRangeError, match=r"^seeds must be between 1 and"):
         st.critical_points(seeds=0)
     one = st.critical_points(seeds=1)  # one Newton start, plus the coincident-feet shape
-    assert one and all(isinstance(c, gg.mechanics.stance.CriticalPoint) for c in one)
+    assert one and all(isinstance(c, gg.mechanics.critical.CriticalPoint) for c in one)
 
 
 def test_level_contours_are_computed_once_and_returned():
@@ -530,7 +530,7 @@ def test_level_contours_are_computed_once_and_returned():
     # whose state its forked mutant runs inherit) answers the first call
     st = gg.System(gg.rigid_quadruped().legs, "fresh quadruped").stance(2, 4)
     a = st.level_contours(n_levels=4, n_points=50, grid=21)
-    assert isinstance(a, gg.mechanics.flows.LevelContours) and len(a.lines) > 0
+    assert isinstance(a, gg.mechanics.contours.LevelContours) and len(a.lines) > 0
     assert st.level_contours(n_levels=4, n_points=50, grid=21) is a
 
 

@@ -8,7 +8,7 @@ each published reading can be set beside three numbers:
 
 * **emulated** -- the authors' bookkeeping, with the stance integrated exactly (the
   library's level curves, DOP853 at ``rtol = atol = 1e-12``, and the closed-form
-  holonomy of :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`);
+  holonomy of :meth:`~geogait.mechanics.pair.PairGeometry.stance_displacement`);
 * **emulated at default tolerances** -- the same bookkeeping with every ODE solved by
   RK45 at MATLAB ode45's defaults (``RelTol = 1e-3``, ``AbsTol = 1e-6``,
   ``MaxStep = 0.1 |t_f - t_0|``);

@@ -676,7 +676,7 @@ def markdown_table(header, rows) -> str:
 def critical_points_table(points) -> str:
     r"""Markdown table of a stance pair's critical points of ``F`` (singular shapes).
 
-    One row per :class:`~geogait.mechanics.stance.CriticalPoint`: its shape wrapped to
+    One row per :class:`~geogait.mechanics.critical.CriticalPoint`: its shape wrapped to
     ``(-pi, pi]`` (rad), ``F``, its kind and whether it lies in the swing window.
 
     >>> import geogait as gg

@@ -27,7 +27,7 @@ Holonomy in one line: with both feet pinned the body pose is a function of the s
 stance from ``alpha_0`` to ``alpha_pi`` displaces the body by :math:`z = K(\alpha_0)
 K(\alpha_\pi)^{-1}`, where :math:`K(\alpha) = (\bar p(\alpha), \arg(p_i - p_j))` is the
 frame of the pinned feet (midpoint and direction) in the body frame
-(:meth:`geogait.mechanics.stance.StancePair.stance_displacement`).  Differentiating ``K`` along the
+(:meth:`geogait.mechanics.pair.PairGeometry.stance_displacement`).  Differentiating ``K`` along the
 level curve gives the Jacobian in closed form.
 
 >>> sched = Schedule.build("trot", resolution=9)
@@ -171,7 +171,7 @@ def compose_jacobian(za, ja, zb, jb):
 class _PairKernel:
     """One stance pair's level curve through ``alpha*`` and its pinned-feet frame, fast.
 
-    The library's :class:`~geogait.mechanics.flows.LevelCurve` (DOP853 at 1e-12, projected onto the
+    The library's :class:`~geogait.mechanics.levelcurve.LevelCurve` (DOP853 at 1e-12, projected onto the
     level set) is sampled once at arc-length spacing ``_FIT_STEP`` over the arc lengths that
     inputs in ``[-1, 1]`` reach and interpolated by a quintic spline.  ``fit_error`` is the
     largest deviation from the library's curve at the midpoints between the samples (about

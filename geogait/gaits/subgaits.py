@@ -13,7 +13,7 @@ The stance (phase ``tau`` in ``[0, pi]``, both feet pinned) follows the level se
 from ``alpha_0`` to ``alpha_pi``; the swing (``[pi, 2 pi]``, no contact, no body
 motion) retraces it.  Because each stance is holonomic, the subgait's displacement
 ``z`` depends only on its two end shapes, and it is computed in closed form
-(:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
+(:meth:`~geogait.mechanics.pair.PairGeometry.stance_displacement`).
 
 A **two-beat gait** (trot ``S13 <-> S24``, bound ``S12 <-> S34``, pace
 ``S23 <-> S14``) stands its first pair during ``[0, pi]`` and its second during
@@ -82,7 +82,7 @@ MAX_QUADRATURE = 1000
 #: Default reference shapes of each gait's two pairs (the paper fixes only the trot's).
 #: ``("zero_theta", start, level_of)``: the theta-panel zero nearest ``start`` on a level set
 #: of F, the level through ``level_of`` (through ``start`` when None), found by
-#: :func:`geogait.mechanics.flows.reference_point` (every gait's pairs use this rule).
+#: :func:`geogait.mechanics.contours.reference_point` (every gait's pairs use this rule).
 #:
 #: * trot: the origin of each ``B_ij`` (on the zero contour, as in the paper).
 #: * bound: the origin is the singular maximum of F, so we choose the level through
@@ -206,7 +206,7 @@ def subgait_displacement(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=
     """Exact displacements ``z`` of many subgaits of one pair at once (the fast evaluator).
 
     The stance ends of :func:`stance_ends`, then the closed-form holonomy
-    (:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
+    (:meth:`~geogait.mechanics.pair.PairGeometry.stance_displacement`).
 
     Parameters
     ----------

@@ -1,560 +1,74 @@
-r"""One stance pair ``S_ij``: two feet pinned, the other legs in the air.
+"""One stance pair ``S_ij``: two feet pinned, the other legs in the air.
 
-The reduced shape is ``alpha = (alpha_i, alpha_j)``, an array shaped ``(..., 2)``.
-Everything here is evaluated vectorised over leading axes and in closed form;
-flows along the level sets of ``F`` live in :mod:`geogait.mechanics.flows`.
-
-Quantities (paper Sec. II-B to II-D, conventions C3 to C5):
-
-* the Pfaffian ``omega = [C_xy J_i ; C_xy J_j]`` (4x5) on ``(xi, alpha_dot)``;
-* the local connection ``A = pinv(omega_g) omega_alpha`` (3x2), ``xi = -A alpha_dot``;
-* ``F = |p_i - p_j|^2``, the squared distance of the pinned feet, its gradient and Hessian;
-* the unit flow field ``DeltaAlpha_F = [[0, 1], [-1, 0]] gradF / |gradF|``;
-* the stratified panel ``dz = -A DeltaAlpha_F`` with rows ``(x, y, theta)``;
-* the critical (singular) shapes of ``F``;
-* the exact body displacement of a stance between two shapes, from the
-  pinned-feet geometry (:meth:`StancePair.stance_displacement`).
+:class:`StancePair` is the closed-form :class:`~geogait.mechanics.pair.PairGeometry` plus
+what is solved and cached once per pair: its level curves, contour lines of ``F`` and
+reference shapes.
 
 >>> import geogait as gg
 >>> s13 = gg.rigid_quadruped().stance(1, 3)
->>> float(s13.F([0.0, 0.0]))
-20.0
->>> s13.panel([0.0, 0.0]).round(6) + 0.0
-array([ 0.      , -0.707107,  0.      ])
+>>> s13.level_set([0.0, 0.0]) is s13.level_set([0.0, 0.0])
+True
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 import numpy as np
 
-from geogait.mechanics import se2
-from geogait._arrays import as_count, as_last, as_scalar
-from geogait.errors import (
-    InputRangeError,
-    LevelSetError,
-    ShapeInputError,
-    SingularShapeError,
-    SwingLimitError,
-    UnknownNameError,
-)
-from geogait.tolerances import LEVEL_TOL, SINGULAR_TOL, WINDOW_SLACK
+from geogait._arrays import as_last
+from geogait.errors import ShapeInputError
+from geogait.mechanics.contours import check_contour_counts, level_contours, reference_point
+from geogait.mechanics.flows import flow
+from geogait.mechanics.levelcurve import LevelCurve
+from geogait.mechanics.pair import PairGeometry
 
-__all__ = ["StancePair", "CriticalPoint"]
+__all__ = ["StancePair"]
 
-#: Newton on ``grad F = 0`` stops when every start has ``|grad F|`` below this.
-NEWTON_TOL = 1e-12
-#: ``|det H|`` below which a Newton step is skipped (the Hessian is numerically singular).
-_DET_MIN = 1e-14
-#: Largest Newton step (radians), so that a start cannot jump across the torus.
-_STEP_CAP = 0.5
-#: Newton results closer than this (radians, mod 2 pi) are one critical point.
-_SAME_POINT = 1e-6
-#: Smallest ``|eigenvalue|`` of the Hessian for a critical point to count as non-degenerate.
-_DEGENERATE_EIG = 1e-8
-#: Radius of the ring on which a degenerate critical point is classified by F.
-_RING_RADIUS = 1e-3
-#: Slack in the circle-intersection test for coincident feet (lengths are of order 1).
-_TOUCH_SLACK = 1e-12
-#: Decimals of ``alpha0`` in the cache key of the level curves.
+#: Decimals of a shape in the cache keys of the level curves and reference shapes.
 _KEY_DECIMALS = 15
-#: Most Newton starts per axis of :meth:`StancePair.critical_points` (the default 24 finds
-#: every critical point of the systems here; ``seeds**2`` starts cost memory and time).
-MAX_SEEDS = 200
 
 
-@dataclass(frozen=True)
-class CriticalPoint:
-    """A critical point of ``F`` (a singular shape of the stance pair).
-
-    Attributes
-    ----------
-    alpha : array, shape (2,)
-        The shape, each angle wrapped to ``(-pi, pi]``.
-    F : float
-        ``F`` there.
-    kind : str
-        ``"maximum"``, ``"minimum"`` or ``"saddle"`` (from the Hessian's eigenvalues).
-    in_window : bool
-        Whether the shape lies inside both legs' swing limits.
-    """
-
-    alpha: np.ndarray
-    F: float
-    kind: str
-    in_window: bool
+def _key(a) -> tuple:
+    with np.errstate(over="ignore", invalid="ignore"):  # rounding 1e308 overflows
+        r = np.round(a, _KEY_DECIMALS)
+    return tuple(float(v) for v in np.where(np.isfinite(r), r, a))
 
 
-def _dot(u, v):
-    """Dot product over the last axis, shape ``(...)``."""
-    return np.einsum("...k,...k->...", u, v)
-
-
-class StancePair:
+class StancePair(PairGeometry):
     """The stance pair ``S_ij`` of a :class:`~geogait.mechanics.systems.System`.
 
-    Parameters
-    ----------
-    system : System
-    i, j : int
-        The pinned legs (1-based, ``i != j``).
+    Parameters as :class:`~geogait.mechanics.pair.PairGeometry`.
 
-    Raises
-    ------
-    UnknownLegError
-        A leg the system does not have.
-    InputRangeError
-        ``i == j``.
-
-    Examples
-    --------
     >>> import geogait as gg
-    >>> s = gg.four_bar().stance(1, 2)
-    >>> s.pair, s.name
-    ((1, 2), 'S12')
+    >>> gg.four_bar().stance(1, 2)
+    StancePair('four-bar', 1, 2)
     """
 
     def __init__(self, system, i: int, j: int):
-        from geogait.mechanics.systems import System
+        super().__init__(system, i, j)
+        self._curves, self._contours = {}, {}
 
-        if not isinstance(system, System):
-            raise ShapeInputError(
-                f"system must be a geogait System (e.g. rigid_quadruped()); got "
-                f"{type(system).__name__}"
-            )
-        for k in (i, j):
-            system.leg(k)  # raises UnknownLegError
-        if i == j:
-            raise InputRangeError(
-                f"a stance pair needs two different legs; got ({i}, {j}). Pick i != j."
-            )
-        self.system = system
-        self.pair = (int(i), int(j))
-        self.legs = (system.leg(i), system.leg(j))
-        self.name = f"S{i}{j}"
-        self._curves = {}
-        self._contours = {}
-
-    def __repr__(self) -> str:
-        return f"StancePair({self.system.name!r}, {self.pair[0]}, {self.pair[1]})"
-
-    # ------------------------------------------------------------------ geometry
-    def limits(self) -> np.ndarray:
-        """Swing limits of the two legs, shape ``(2, 2)`` (rows ``alpha_i``, ``alpha_j``)."""
-        return np.array([self.legs[0].limits, self.legs[1].limits])
-
-    def in_window(self, alpha) -> np.ndarray:
-        """Boolean ``(...)``: shape inside both swing limits."""
-        alpha = as_last(alpha, 2, "alpha")
-        lim = self.limits()
-        return np.all((alpha >= lim[:, 0] - WINDOW_SLACK) & (alpha <= lim[:, 1] + WINDOW_SLACK), -1)
-
-    def check_window(self, alpha, what: str = "shape") -> None:
-        """Raise :class:`~geogait.errors.SwingLimitError` unless ``alpha`` is in the swing window."""
-        alpha = as_last(alpha, 2, "alpha")
-        ok = self.in_window(alpha)
-        if not np.all(ok):
-            bad = alpha[~ok][0] if alpha.ndim > 1 else alpha
-            lim = self.limits()
-            raise SwingLimitError(
-                f"{what} {np.array2string(bad, precision=6)} of {self.name} is outside the swing "
-                f"limits alpha_{self.pair[0]} in [{lim[0, 0]:.6g}, {lim[0, 1]:.6g}], "
-                f"alpha_{self.pair[1]} in [{lim[1, 0]:.6g}, {lim[1, 1]:.6g}]; "
-                "choose a shape (or a shorter path) inside them."
-            )
-
-    def foot_positions(self, alpha) -> np.ndarray:
-        """Pinned feet ``(p_i, p_j)`` in the body frame, shape ``(..., 2, 2)``."""
-        alpha = as_last(alpha, 2, "alpha")
-        return np.stack([self.legs[0].foot(alpha[..., 0]), self.legs[1].foot(alpha[..., 1])], -2)
-
-    def _d(self, alpha):
-        """``d = p_i - p_j`` and its partials ``d_i``, ``d_j`` (each ``(..., 2)``)."""
-        alpha = as_last(alpha, 2, "alpha")
-        li, lj = self.legs
-        d = li.foot(alpha[..., 0]) - lj.foot(alpha[..., 1])
-        di = li.foot_velocity_direction(alpha[..., 0])
-        dj = -lj.foot_velocity_direction(alpha[..., 1])
-        return d, di, dj
-
-    def F(self, alpha) -> np.ndarray:
-        r"""Squared distance of the pinned feet, :math:`F = |p_i - p_j|^2`, shape ``(...)``.
-
-        This is the paper's eq. 3 read as the inter-foot distance (conventions C4).
-
-        >>> import geogait as gg
-        >>> float(gg.four_bar().stance(1, 2).F([0.0, 0.0]))
-        16.0
-        """
-        d, _, _ = self._d(alpha)
-        return np.einsum("...k,...k->...", d, d)
-
-    def grad_F(self, alpha) -> np.ndarray:
-        r"""Analytic gradient :math:`\nabla F = 2 (d \cdot \partial_i d, d \cdot \partial_j d)`, shape ``(..., 2)``.
-
-        >>> import geogait as gg
-        >>> s = gg.four_bar().stance(1, 2)
-        >>> a, h = np.array([0.3, -0.2]), 1e-6
-        >>> fd = [(s.F(a + h * e) - s.F(a - h * e)) / (2 * h) for e in np.eye(2)]
-        >>> np.allclose(s.grad_F(a), fd, atol=1e-8)
-        True
-        """
-        d, di, dj = self._d(alpha)
-        return 2 * np.stack(
-            [np.einsum("...k,...k->...", d, di), np.einsum("...k,...k->...", d, dj)], -1
-        )
-
-    def hess_F(self, alpha) -> np.ndarray:
-        """Analytic Hessian of ``F``, shape ``(..., 2, 2)``."""
-        alpha = as_last(alpha, 2, "alpha")
-        d, di, dj = self._d(alpha)
-        li, lj = self.legs
-        # second partials: d_ii = -(p_i - h_i), d_jj = +(p_j - h_j), d_ij = 0
-        dii = -(li.foot(alpha[..., 0]) - np.array(li.hip[:2]))
-        djj = lj.foot(alpha[..., 1]) - np.array(lj.hip[:2])
-        hii = 2 * (_dot(di, di) + _dot(d, dii))
-        hjj = 2 * (_dot(dj, dj) + _dot(d, djj))
-        hij = 2 * _dot(di, dj)
-        return np.stack([np.stack([hii, hij], -1), np.stack([hij, hjj], -1)], -2)
-
-    # ------------------------------------------------------------------ connection
-    def jacobians(self, alpha) -> np.ndarray:
-        """Both pinned feet's Jacobians on ``(xi, alpha_dot_i, alpha_dot_j)``, shape ``(..., 2, 3, 5)``.
-
-        For the four-bar's leg 1 this is the paper's eq. 1 exactly.
-
-        >>> import geogait as gg
-        >>> J1 = gg.four_bar().stance(1, 2).jacobians([0.0, 0.0])[0]
-        >>> J1.round(12) + 0.0
-        array([[1., 0., 0., 0., 0.],
-               [0., 1., 2., 1., 0.],
-               [0., 0., 1., 1., 0.]])
-        """
-        alpha = as_last(alpha, 2, "alpha")
-        out = np.zeros(alpha.shape[:-1] + (2, 3, 5))
-        for n, leg in enumerate(self.legs):
-            J = leg.jacobian(alpha[..., n])
-            out[..., n, :, :3] = J[..., :3]
-            out[..., n, :, 3 + n] = J[..., 3]
-        return out
-
-    def pfaffian(self, alpha) -> np.ndarray:
-        """The stacked no-slip constraint ``omega = [C_xy J_i ; C_xy J_j]``, shape ``(..., 4, 5)``.
-
-        ``omega @ (xi, alpha_dot) = 0`` whenever both feet are pinned (paper eq. 2).
-        """
-        J = self.jacobians(alpha)
-        return np.concatenate([J[..., 0, :2, :], J[..., 1, :2, :]], -2)
-
-    def connection(self, alpha) -> np.ndarray:
-        r"""Local connection ``A`` with ``xi = -A alpha_dot``, shape ``(..., 3, 2)``.
-
-        The paper states it in the text of Sec. II-B (unnumbered), from the Pfaffian of
-        paper eq. 2.
-
-        Notes
-        -----
-        :math:`A = \omega_g^{+} \omega_\alpha`, the pseudoinverse of the 4x3 body block
-        times the 4x2 shape block of the Pfaffian.  For ``alpha_dot`` tangent to a level
-        set of ``F`` the constraint is consistent and ``xi = -A alpha_dot`` satisfies it
-        exactly.
-
-        Examples
-        --------
-        >>> import geogait as gg
-        >>> s = gg.rigid_quadruped().stance(1, 3)
-        >>> a = np.array([0.2, -0.1]); ad = s.flow_field(a)
-        >>> xi = -s.connection(a) @ ad
-        >>> np.allclose(s.pfaffian(a) @ np.r_[xi, ad], 0.0)
-        True
-        """
-        om = self.pfaffian(alpha)
-        return np.linalg.pinv(om[..., :3]) @ om[..., 3:]
-
-    def flow_field(self, alpha, on_singular: str = "raise") -> np.ndarray:
-        r"""Unit flow field :math:`\Delta\alpha_F = [[0, 1], [-1, 0]]\,\nabla F / |\nabla F|`, shape ``(..., 2)``.
-
-        This is paper eq. 4.  It is tangent to the level sets of ``F`` and circulates
-        anticlockwise around a maximum of ``F``.
-
-        Parameters
-        ----------
-        on_singular : {"raise", "nan"}
-            At a critical point of ``F`` the field is undefined.  ``"raise"`` (default)
-            raises :class:`~geogait.errors.SingularShapeError`; ``"nan"`` returns NaN there,
-            for masked plots only.  Another value raises
-            :class:`~geogait.errors.UnknownNameError`.
-
-        Examples
-        --------
-        >>> import geogait as gg
-        >>> gg.four_bar().stance(1, 2).flow_field([0.0, 0.0])  # doctest: +ELLIPSIS
-        Traceback (most recent call last):
-        ...
-        geogait.errors.SingularShapeError: shape [0. 0.] of S12 is a singular shape ...
-        """
-        if not isinstance(on_singular, str) or on_singular not in ("raise", "nan"):
-            raise UnknownNameError(
-                f"unknown on_singular {on_singular!r}; choose one of raise, nan"
-            )
-        g = self.grad_F(alpha)
-        n = np.linalg.norm(g, axis=-1)
-        sing = n < SINGULAR_TOL
-        if np.any(sing):
-            if on_singular == "raise":
-                a = as_last(alpha, 2, "alpha")
-                bad = a[sing][0] if a.ndim > 1 else a
-                raise SingularShapeError(
-                    f"shape {np.array2string(bad, precision=6)} of {self.name} is a singular shape "
-                    f"(|grad F| = {n[sing].flat[0]:.3g} < {SINGULAR_TOL:g}): every limb motion slips "
-                    "there. Move the shape off the critical points of F (see critical_points())."
-                )
-        with np.errstate(invalid="ignore", divide="ignore"):
-            u = g / np.where(sing, np.nan, n)[..., None]
-        return np.stack([u[..., 1], -u[..., 0]], -1)
-
-    def flow_field_scalar(self, a) -> np.ndarray:
-        """:meth:`flow_field` for one shape ``a (2,)`` in plain floats (the ODE right-hand side).
-
-        Returns NaN at a singular shape; the flows stop before reaching one.
-        """
-        (hxi, hyi, pi), Li = self.legs[0].hip, self.legs[0].length
-        (hxj, hyj, pj), Lj = self.legs[1].hip, self.legs[1].length
-        ci, si = math.cos(pi + a[0]), math.sin(pi + a[0])
-        cj, sj = math.cos(pj + a[1]), math.sin(pj + a[1])
-        dx = hxi + Li * ci - hxj - Lj * cj
-        dy = hyi + Li * si - hyj - Lj * sj
-        gi = Li * (-dx * si + dy * ci)
-        gj = -Lj * (-dx * sj + dy * cj)
-        n = math.hypot(gi, gj)
-        if n < SINGULAR_TOL:
-            return np.array([np.nan, np.nan])
-        return np.array([gj / n, -gi / n])
-
-    def panel(self, alpha, on_singular: str = "raise") -> np.ndarray:
-        r"""Stratified panel :math:`dz = -A\,\Delta\alpha_F`, rows ``(x, y, theta)``: shape ``(..., 3)``.
-
-        This is paper eq. 9.  Moving along ``+DeltaAlpha_F`` for arc length ``ds`` accrues
-        ``dz ds``; moving against it accrues ``-dz ds`` (conventions C5).
-
-        Notes
-        -----
-        Symmetries, as measured for the four-bar in ``[-pi/2, pi/2]^2`` (pinned in
-        ``tests/test_stance.py``).  Under the swap ``alpha_1 <-> alpha_2`` the x- and
-        y-panels are even and the theta-panel odd, as the paper's Sec. II-C says.  Under
-        ``(alpha_1, alpha_2) -> (-alpha_2, -alpha_1)`` (reflection about ``alpha_1 = -alpha_2``)
-        the x-panel is even, as claimed, but the y-panel is *odd*, not even (only its
-        magnitude is symmetric), and the theta-panel is even.  For the quadruped,
-        ``panel_24(-alpha) = diag(-1, 1, -1) panel_13(alpha)``.
-
-        Examples
-        --------
-        >>> import geogait as gg
-        >>> s = gg.four_bar().stance(1, 2)
-        >>> a = np.array([0.4, -0.3])
-        >>> bool(np.isclose(s.panel(a)[2], -s.panel(a[::-1])[2]))
-        True
-        """
-        return -np.einsum("...ij,...j->...i", self.connection(alpha), self.flow_field(alpha, on_singular))
-
-    # ------------------------------------------------------------------ singular shapes
-    def critical_points(self, seeds: int = 24, tol: float = NEWTON_TOL) -> list:
-        """All critical points of ``F`` on the torus, located by Newton's method.
-
-        Parameters
-        ----------
-        seeds : int
-            Newton starts on a ``seeds x seeds`` grid over the torus.
-        tol : float
-            Newton stops when ``|grad F| < tol``; the located shapes are accurate to
-            about ``1e-10`` or better.
-
-        Returns
-        -------
-        list of CriticalPoint, sorted by ``F``.
-
-        Examples
-        --------
-        >>> import geogait as gg
-        >>> cps = gg.four_bar().stance(1, 2).critical_points()
-        >>> [(c.kind, round(c.F, 9), c.in_window) for c in cps if c.in_window]
-        [('maximum', 16.0, True)]
-        """
-        seeds = as_count(seeds, "seeds", lo=1, hi=MAX_SEEDS)
-        tol = as_scalar(tol, "tol")
-        if not tol > 0:
-            raise InputRangeError(f"tol must be positive; got {tol:g}")
-        g1 = np.linspace(-np.pi, np.pi, seeds, endpoint=False) + np.pi / seeds / 3
-        a = np.stack(np.meshgrid(g1, g1, indexing="ij"), -1).reshape(-1, 2)
-        for _ in range(60):
-            g = self.grad_F(a)
-            H = self.hess_F(a)
-            det = H[..., 0, 0] * H[..., 1, 1] - H[..., 0, 1] ** 2
-            ok = np.abs(det) > _DET_MIN
-            Hs = np.where(ok[:, None, None], H, np.eye(2))
-            step = np.linalg.solve(Hs, g[..., None])[..., 0]
-            step = np.where(ok[:, None], step, 0.0)
-            nrm = np.linalg.norm(step, axis=-1, keepdims=True)
-            a = a - step * (_STEP_CAP / np.maximum(nrm, _STEP_CAP))  # longer steps: to the cap
-            if np.all(np.linalg.norm(self.grad_F(a), axis=-1) < tol):
-                break
-        a = se2.wrap(a)
-        keep = np.linalg.norm(self.grad_F(a), axis=-1) < SINGULAR_TOL
-        # shapes where the feet coincide (F = 0) are minima of F that may be degenerate
-        # (F grows like delta^4), where Newton converges slowly: put them in exactly first.
-        pts = list(self._coincident_feet())
-        for p in a[keep]:
-            if not any(np.linalg.norm(se2.wrap(p - q)) < _SAME_POINT for q in pts):
-                pts.append(p)
-        out = []
-        for p in pts:
-            ev = np.linalg.eigvalsh(self.hess_F(p))
-            if np.min(np.abs(ev)) > _DEGENERATE_EIG:
-                for _ in range(3):  # polish (quadratic convergence at a non-degenerate point)
-                    p = p - np.linalg.solve(self.hess_F(p), self.grad_F(p))
-                p = se2.wrap(p)
-                ev = np.linalg.eigvalsh(self.hess_F(p))
-                kind = "maximum" if np.all(ev < 0) else "minimum" if np.all(ev > 0) else "saddle"
-            else:  # degenerate Hessian: classify by F on a small circle around p
-                ring = p + _RING_RADIUS * np.stack([np.cos(np.arange(16) * np.pi / 8),
-                                            np.sin(np.arange(16) * np.pi / 8)], -1)
-                dF = self.F(ring) - self.F(p)
-                kind = "minimum" if np.all(dF > 0) else "maximum" if np.all(dF < 0) else "saddle"
-            out.append(CriticalPoint(p, float(self.F(p)), kind, bool(self.in_window(p))))
-        return sorted(out, key=lambda c: (c.F, tuple(c.alpha)))
-
-    def critical_points_cached(self) -> list:
-        """:meth:`critical_points` with the default settings, computed once per stance pair."""
-        if getattr(self, "_critical", None) is None:
-            self._critical = self.critical_points()
-        return self._critical
-
-    def _coincident_feet(self):
-        """Shapes with ``p_i = p_j`` exactly: the intersections of the two feet's circles."""
-        (li, lj) = self.legs
-        ci, cj = np.array(li.hip[:2]), np.array(lj.hip[:2])
-        Ri, Rj = li.length, lj.length
-        dvec = cj - ci
-        d = float(np.hypot(*dvec))
-        if d == 0 or d > Ri + Rj + _TOUCH_SLACK or d < abs(Ri - Rj) - _TOUCH_SLACK:
-            return []
-        a = (Ri**2 - Rj**2 + d**2) / (2 * d)
-        h = math.sqrt(max(Ri**2 - a**2, 0.0))
-        base = ci + a * dvec / d
-        perp = np.array([-dvec[1], dvec[0]]) / d
-        out = []
-        for sgn in ((1.0,) if h == 0 else (1.0, -1.0)):
-            q = base + sgn * h * perp
-            ai = math.atan2(q[1] - ci[1], q[0] - ci[0]) - li.hip[2]
-            aj = math.atan2(q[1] - cj[1], q[0] - cj[0]) - lj.hip[2]
-            out.append(se2.wrap(np.array([ai, aj])))
-        return out
-
-    # ------------------------------------------------------------------ holonomy
-    def check_same_level(self, alpha_a, alpha_b) -> None:
-        """Raise :class:`~geogait.errors.LevelSetError` unless both shapes share a level set of ``F``."""
-        fa, fb = self.F(alpha_a), self.F(alpha_b)
-        bad = np.abs(fa - fb) > LEVEL_TOL * np.maximum(1.0, np.abs(fa))
-        if np.any(bad):
-            i = np.argwhere(np.atleast_1d(bad))[0]
-            raise LevelSetError(
-                f"{self.name}: the shapes lie on different level sets of F "
-                f"(F = {np.atleast_1d(fa)[tuple(i)]:.12g} vs {np.atleast_1d(fb)[tuple(i)]:.12g}); "
-                "a no-slip stance keeps F constant, so pick an end shape on the start's level set "
-                "(for example with flow())."
-            )
-
-    def stance_displacement(self, alpha_start, alpha_end, check: bool = True) -> np.ndarray:
-        r"""Exact body displacement of a stance from ``alpha_start`` to ``alpha_end``, closed form.
-
-        Both feet stay pinned, so the body pose is a function of the shape alone
-        (holonomy): the body must carry the end-shape feet onto the start-shape feet.
-
-        Parameters
-        ----------
-        alpha_start, alpha_end : array, shape (..., 2)
-            End shapes on one level set of ``F``.
-        check : bool
-            Check that both ends are inside the swing window and on one level set.
-
-        Returns
-        -------
-        z : array, shape (..., 3)
-            ``(x, y, theta)`` in the starting body frame, ``theta`` in ``(-pi, pi]``.
-
-        Notes
-        -----
-        With :math:`d(\alpha) = p_i - p_j`,
-        :math:`\theta = \arg d(\alpha_s) - \arg d(\alpha_e)` and
-        :math:`(x, y) = \bar p(\alpha_s) - R(\theta)\,\bar p(\alpha_e)`, where
-        :math:`\bar p` is the midpoint of the pinned feet.  This equals integrating
-        ``xi = -A alpha_dot`` along the level set (:func:`geogait.mechanics.flows.integrate_stance`)
-        as long as the body turns by less than pi, which holds inside the swing limits.
-
-        Examples
-        --------
-        >>> import geogait as gg
-        >>> s = gg.four_bar().stance(1, 2)
-        >>> a0 = np.array([0.5, 0.2]); a1 = s.flow(a0, -0.7)
-        >>> np.allclose(s.stance_displacement(a0, a1), gg.mechanics.flows.integrate_stance(s, a0, -0.7)[1])
-        True
-        """
-        a0 = as_last(alpha_start, 2, "alpha_start")
-        a1 = as_last(alpha_end, 2, "alpha_end")
-        if check:
-            self.check_window(a0, "start shape")
-            self.check_window(a1, "end shape")
-            self.check_same_level(a0, a1)
-        P = self.foot_positions(a0)
-        Q = self.foot_positions(a1)
-        dP, dQ = P[..., 0, :] - P[..., 1, :], Q[..., 0, :] - Q[..., 1, :]
-        theta = se2.wrap(np.arctan2(dP[..., 1], dP[..., 0]) - np.arctan2(dQ[..., 1], dQ[..., 0]))
-        mP, mQ = P.mean(-2), Q.mean(-2)
-        c, s = np.cos(theta), np.sin(theta)
-        x = mP[..., 0] - (c * mQ[..., 0] - s * mQ[..., 1])
-        y = mP[..., 1] - (s * mQ[..., 0] + c * mQ[..., 1])
-        return np.stack([x, y, theta], -1)
-
-    # ------------------------------------------------------------------ flows (see flows.py)
     def flow(self, alpha0, t, **kw):
         """``Phi^t(alpha0)``: flow along ``DeltaAlpha_F`` for (signed) arc length ``t``; see :func:`geogait.mechanics.flows.flow`."""
-        from geogait.mechanics.flows import flow
-
         return flow(self, alpha0, t, **kw)
 
     def level_set(self, alpha0):
-        """The closed level curve of ``F`` through ``alpha0``; see :class:`geogait.mechanics.flows.LevelCurve`."""
-        from geogait.mechanics.flows import LevelCurve
-
+        """The level curve of ``F`` through ``alpha0``, cached; see :class:`geogait.mechanics.levelcurve.LevelCurve`."""
         a0 = as_last(alpha0, 2, "alpha0")
         if a0.shape != (2,):
             raise ShapeInputError(f"a level set needs one start shape, shaped (2,); got {a0.shape}")
-        with np.errstate(over="ignore", invalid="ignore"):  # rounding 1e308 overflows
-            r = np.round(a0, _KEY_DECIMALS)
-        key = tuple(float(v) for v in np.where(np.isfinite(r), r, a0))
+        key = _key(a0)
         if key not in self._curves:
             self._curves[key] = LevelCurve(self, alpha0)
         return self._curves[key]
 
     def level_contours(self, n_levels: int = 10, n_points: int = 400, grid: int = 41):
-        """Contour lines of ``F`` in the swing window, computed once per pair and arguments.
-
-        See :func:`geogait.mechanics.flows.level_contours`; returns a
-        :class:`~geogait.mechanics.flows.LevelContours`.
-        """
-        from geogait.mechanics.flows import level_contours
-
-        from geogait.mechanics.flows import check_contour_counts
-
+        """Contour lines of ``F`` in the swing window, cached per arguments; see
+        :func:`geogait.mechanics.contours.level_contours`."""
         key = check_contour_counts(n_levels, n_points, grid)
         if key not in self._contours:
             self._contours[key] = level_contours(self, *key)
         return self._contours[key]
 
     def reference_point(self, F_level=None, near=(0.0, 0.0)):
-        """Shape on the theta-panel's zero contour at level ``F_level``; see :func:`geogait.mechanics.flows.reference_point`."""
-        from geogait.mechanics.flows import reference_point
-
+        """Shape on the theta-panel's zero contour at level ``F_level``; see :func:`geogait.mechanics.contours.reference_point`."""
         return reference_point(self, F_level=F_level, near=near)

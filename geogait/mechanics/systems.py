@@ -29,6 +29,7 @@ import numpy as np
 
 from geogait._arrays import as_float, as_last, finite
 from geogait.errors import InputRangeError, ShapeInputError, UnknownLegError
+from geogait.mechanics.stance import StancePair
 
 __all__ = ["Leg", "System", "four_bar", "rigid_quadruped", "sprawled_quadruped"]
 
@@ -195,8 +196,6 @@ class System:
         Raises :class:`~geogait.errors.UnknownLegError` for a leg the system does not have
         and :class:`~geogait.errors.InputRangeError` when ``i == j``.
         """
-        from geogait.mechanics.stance import StancePair
-
         self.leg(i), self.leg(j)  # raise UnknownLegError before the cache is consulted
         cache = self.__dict__.setdefault("_stances", {})
         key = (int(i), int(j))

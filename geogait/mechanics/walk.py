@@ -1,6 +1,6 @@
 r"""A fast exact level curve of ``F`` and reference-shape finder for sweeps (private).
 
-:class:`geogait.mechanics.flows.LevelCurve` and :func:`geogait.mechanics.flows.reference_point` are built for
+:class:`geogait.mechanics.levelcurve.LevelCurve` and :func:`geogait.mechanics.contours.reference_point` are built for
 one system at a time: adaptive DOP853 with events at every step, saddle events from the
 critical points of ``F``, a 4001-sample window search.  A sweep over body geometry builds
 four of them per body, and there that build dominates.  This module computes the same
@@ -10,9 +10,9 @@ objects in a few milliseconds:
   Dormand-Prince method of :class:`scipy.integrate.DOP853` (its tableau, its 7th-order dense
   output) at a fixed step ``h = 0.05`` (shortened where the curve bends), in plain floats.
   A point at any arc length is that dense output projected back onto the level set by one
-  Newton step, as :class:`~geogait.mechanics.flows.LevelCurve` projects its adaptive dense output.
+  Newton step, as :class:`~geogait.mechanics.levelcurve.LevelCurve` projects its adaptive dense output.
 * :func:`reference_and_curve` finds the reference shape exactly as
-  :func:`~geogait.mechanics.flows.reference_point` does (the in-window zero of the theta-panel on the
+  :func:`~geogait.mechanics.contours.reference_point` does (the in-window zero of the theta-panel on the
   level through ``near`` that is closest to ``near``) and returns the curve re-centred on it.
 
 Both agree with the library's objects to about ``1e-11`` (``tests/test_mobility.py``).
@@ -39,7 +39,10 @@ import numpy as np
 from scipy.integrate import DOP853
 from scipy.optimize import brentq
 
-from geogait.mechanics.flows import arc_window, in_window_zeros, panel_zeros
+from geogait.mechanics import se2
+from geogait.mechanics.contours import select_zero
+from geogait.mechanics.kernel import NeedsLibrary, feet_displacement
+from geogait.mechanics.levelcurve import arc_window, lift_shift
 
 #: Walk step in arc length (shortened where the curve bends, see :data:`TURN`).
 STEP = 0.05
@@ -47,7 +50,7 @@ STEP = 0.05
 TURN = 0.2
 _STEP_MIN = 1e-7
 _MAX_STEPS = 100_000
-#: Largest arc length walked before giving up (as :class:`~geogait.mechanics.flows.LevelCurve`).
+#: Largest arc length walked before giving up (as :class:`~geogait.mechanics.levelcurve.LevelCurve`).
 MAX_ARC = 400.0
 _N = DOP853.n_stages
 
@@ -57,11 +60,6 @@ def _nz(row, n):
     return [(j, float(row[j])) for j in range(n) if row[j] != 0.0]
 
 
-def _cross(u, v):
-    """z-component of the cross product of vectors ``(..., 2)``."""
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-
 #: DOP853: stages, weights, the three extra stages and the dense-output matrix (nonzeros).
 _A = [_nz(DOP853.A[i], i) for i in range(_N)]
 _B = _nz(DOP853.B, _N)
@@ -69,140 +67,6 @@ _AX = [_nz(DOP853.A_EXTRA[r], _N + 1 + r) for r in range(len(DOP853.A_EXTRA))]
 _DM = np.asarray(DOP853.D, dtype=float)  # (4, 16)
 _TURN = math.cos(0.45)  # consecutive tangents closer than this: too close to a saddle
 _GRAD_MIN = 1e-3  # |grad F| / 2 below this on the walk: too close to a singular shape
-
-
-class NeedsLibrary(Exception):
-    """The fast walk met a case it does not handle; use the library's LevelCurve instead."""
-
-
-class PairWalk:
-    """Plain-float constants of a stance pair ``S_ij`` and its vectorised geometry."""
-
-    def __init__(self, stance):
-        (hxi, hyi, self.pi), self.Li = stance.legs[0].hip, stance.legs[0].length
-        (hxj, hyj, self.pj), self.Lj = stance.legs[1].hip, stance.legs[1].length
-        self.cx, self.cy = hxi - hxj, hyi - hyj
-        self.stance = stance
-
-    def scalar(self, a, b):
-        """Unit tangent, curvature vector and ``|grad F| / 2`` at one shape (plain floats)."""
-        Li, Lj = self.Li, self.Lj
-        ci, si = math.cos(self.pi + a), math.sin(self.pi + a)
-        cj, sj = math.cos(self.pj + b), math.sin(self.pj + b)
-        dx, dy = self.cx + Li * ci - Lj * cj, self.cy + Li * si - Lj * sj
-        uix, uiy, ujx, ujy = -Li * si, Li * ci, Lj * sj, -Lj * cj
-        gi, gj = dx * uix + dy * uiy, dx * ujx + dy * ujy
-        n = math.hypot(gi, gj)
-        if not n > 1e-12:
-            raise NeedsLibrary("singular shape on the walk")
-        tx, ty = gj / n, -gi / n
-        # half Hessian of F: [[ui.ui + d.dii, ui.uj], [ui.uj, uj.uj + d.djj]]
-        hii = Li * Li - Li * (dx * ci + dy * si)
-        hjj = Lj * Lj + Lj * (dx * cj + dy * sj)
-        hij = uix * ujx + uiy * ujy
-        vx, vy = hii * tx + hij * ty, hij * tx + hjj * ty
-        nx, ny = gi / n, gj / n
-        p = nx * vx + ny * vy
-        vx, vy = (vx - p * nx) / n, (vy - p * ny) / n
-        return tx, ty, vy, -vx, n
-
-    def field(self, a, b):
-        """``DeltaAlpha_F`` at one shape (plain floats)."""
-        Li, Lj = self.Li, self.Lj
-        ci, si = math.cos(self.pi + a), math.sin(self.pi + a)
-        cj, sj = math.cos(self.pj + b), math.sin(self.pj + b)
-        dx, dy = self.cx + Li * ci - Lj * cj, self.cy + Li * si - Lj * sj
-        gi = Li * (-dx * si + dy * ci)
-        gj = Lj * (dx * sj - dy * cj)
-        n = math.hypot(gi, gj)
-        if not n > 1e-12:
-            raise NeedsLibrary("singular shape on the walk")
-        return gj / n, -gi / n
-
-    def d_and_partials(self, alpha):
-        """``d = p_i - p_j`` and its partials ``d_i``, ``d_j`` at shapes ``(..., 2)``."""
-        a, b = alpha[..., 0] + self.pi, alpha[..., 1] + self.pj
-        ci, si, cj, sj = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-        d = np.stack([self.cx + self.Li * ci - self.Lj * cj,
-                      self.cy + self.Li * si - self.Lj * sj], -1)
-        di = self.Li * np.stack([-si, ci], -1)
-        dj = self.Lj * np.stack([sj, -cj], -1)
-        return d, di, dj
-
-    def project(self, alpha, F0, steps: int = 1):
-        """Newton-project shapes ``(..., 2)`` onto ``F = F0`` along ``grad F``.
-
-        The interpolated points are within about ``1e-11`` of the level set, so one step of
-        this quadratically converging iteration reaches rounding level.
-        """
-        a, b = alpha[..., 0], alpha[..., 1]
-        Li, Lj = self.Li, self.Lj
-        for _ in range(steps):
-            ci, si = np.cos(a + self.pi), np.sin(a + self.pi)
-            cj, sj = np.cos(b + self.pj), np.sin(b + self.pj)
-            dx = self.cx + Li * ci - Lj * cj
-            dy = self.cy + Li * si - Lj * sj
-            gi = Li * (dy * ci - dx * si)
-            gj = Lj * (dx * sj - dy * cj)
-            q = 0.5 * (dx * dx + dy * dy - F0) / (gi * gi + gj * gj)
-            a, b = a - q * gi, b - q * gj
-        return np.stack([a, b], -1)
-
-    def project_feet(self, alpha, F0):
-        """Feet ``(p_ix, p_iy, p_jx, p_jy)`` of shapes ``(..., 2)`` one Newton step onto ``F0``.
-
-        The step moves each angle by about ``1e-12``, so the cosines and sines of the
-        projected angles follow from the unprojected ones to first order (error ``1e-24``);
-        where a step is larger than ``1e-8`` they are recomputed.
-        """
-        Li, Lj = self.Li, self.Lj
-        a, b = alpha[..., 0] + self.pi, alpha[..., 1] + self.pj
-        ci, si, cj, sj = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-        dx = self.cx + Li * ci - Lj * cj
-        dy = self.cy + Li * si - Lj * sj
-        gi = Li * (dy * ci - dx * si)
-        gj = Lj * (dx * sj - dy * cj)
-        q = 0.5 * (dx * dx + dy * dy - F0) / (gi * gi + gj * gj)
-        da, db = -q * gi, -q * gj
-        if np.any(np.abs(da) + np.abs(db) > 1e-8):
-            a, b = a + da, b + db
-            ci, si, cj, sj = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-        else:
-            ci, si = ci - si * da, si + ci * da
-            cj, sj = cj - sj * db, sj + cj * db
-        (hxi, hyi, _), (hxj, hyj, _) = self.stance.legs[0].hip, self.stance.legs[1].hip
-        return hxi + Li * ci, hyi + Li * si, hxj + Lj * cj, hyj + Lj * sj
-
-    @staticmethod
-    def displacement(feet_start, feet_end):
-        """Closed-form stance displacement from the pinned feet at both ends: ``(..., 3)``.
-
-        As :meth:`~geogait.mechanics.stance.StancePair.stance_displacement`: ``theta`` turns the
-        inter-foot vector ``d(end)`` onto ``d(start)``, ``(x, y) = m(start) - R(theta) m(end)``
-        with ``m`` the feet's midpoint; ``theta`` in ``(-pi, pi]``.
-        """
-        (aix, aiy, ajx, ajy), (bix, biy, bjx, bjy) = feet_start, feet_end
-        px, py, qx, qy = aix - ajx, aiy - ajy, bix - bjx, biy - bjy
-        c, s = px * qx + py * qy, qx * py - qy * px
-        theta = np.arctan2(s, c)
-        theta = np.where(theta == -np.pi, np.pi, theta)
-        r = np.hypot(c, s)
-        c, s = c / r, s / r
-        mpx, mpy = 0.5 * (aix + ajx), 0.5 * (aiy + ajy)
-        mqx, mqy = 0.5 * (bix + bjx), 0.5 * (biy + bjy)
-        return np.stack([mpx - (c * mqx - s * mqy), mpy - (s * mqx + c * mqy), theta], -1)
-
-    def theta_panel(self, alpha):
-        r"""Theta row of the panel, ``-grad psi . DeltaAlpha_F`` with ``psi = arg d``: ``(...)``.
-
-        The body turns by ``psi(start) - psi(end)`` over a stance (pinned-feet holonomy), so
-        its rate along ``+DeltaAlpha_F`` is ``-d psi / ds``; equal to ``stance.panel(alpha)[2]``.
-        """
-        d, di, dj = self.d_and_partials(alpha)
-        g = np.stack([(d * di).sum(-1), (d * dj).sum(-1)], -1)
-        t = np.stack([g[..., 1], -g[..., 0]], -1) / np.linalg.norm(g, axis=-1)[..., None]
-        dpsi = np.stack([_cross(d, di), _cross(d, dj)], -1) / (d * d).sum(-1)[..., None]
-        return -(dpsi * t).sum(-1)
 
 
 def _dop853(field, a, b, f0, h, rows):
@@ -256,14 +120,10 @@ def _dense_coefficients(y0, y1, h, K):
     return np.concatenate([np.stack([dy, hh * f0 - dy, 2 * dy - hh * (f1 + f0)], 1), rest], 1)
 
 
-def _wrap(x):
-    return (x + math.pi) % (2 * math.pi) - math.pi
-
-
 class FastLevelCurve:
     """The level curve of ``F`` through ``start``, by a fixed-step 8th-order walk.
 
-    The interface follows :class:`geogait.mechanics.flows.LevelCurve` where the sweep needs it:
+    The interface follows :class:`geogait.mechanics.levelcurve.LevelCurve` where the sweep needs it:
     ``curve(s)`` for signed arc lengths ``s (...)`` from ``alpha0`` (shape ``(..., 2)``),
     ``F0``, ``period``, ``closed``, ``alpha0``, ``window``.
 
@@ -287,7 +147,7 @@ class FastLevelCurve:
 
     def __init__(self, stance, start, reach=None, _origin: float = 0.0, _walk=None):
         self.stance, self.reach = stance, reach
-        self.pair = PairWalk(stance)
+        self.pair = stance.kernel
         if _walk is None:
             _walk = self._walk(np.asarray(start, dtype=float), reach)
         (self._lo, self._t, self._h, self._y, self._F, self.period, self._shift, self.F0,
@@ -305,16 +165,16 @@ class FastLevelCurve:
         """
         pair, tables = self.pair, {}
         a, b = float(a0[0]), float(a0[1])
-        tx0, ty0, *_ = pair.scalar(a, b)
-        f = pair.field(a, b)
+        tx0, ty0, *_ = pair.walk_scalar(a, b)
+        f = pair.walk_field(a, b)
         steps, s, prev_dot, prev_t, closed = [], 0.0, None, (tx0, ty0), False
         while True:
-            tx, ty, wx, wy, n = pair.scalar(a, b)
+            tx, ty, wx, wy, n = pair.walk_scalar(a, b)
             if n < _GRAD_MIN or tx * prev_t[0] + ty * prev_t[1] < _TURN:
                 raise NeedsLibrary("the walk passes close to a singular shape")
             h = min(STEP, TURN / max(math.hypot(wx, wy), 1e-300))
             if closing and steps:
-                dx, dy = _wrap(a - a0[0]), _wrap(b - a0[1])
+                dx, dy = se2.wrap_mod(a - a0[0]), se2.wrap_mod(b - a0[1])
                 dot = dx * tx0 + dy * ty0
                 if prev_dot is not None and prev_dot < 0 <= dot and math.hypot(dx, dy) < 4 * h:
                     closed = True
@@ -327,7 +187,7 @@ class FastLevelCurve:
             key = sign * h
             if key not in tables:
                 tables[key] = _rows(key)
-            na, nb, f1, K = _dop853(pair.field, a, b, f, key, tables[key])
+            na, nb, f1, K = _dop853(pair.walk_field, a, b, f, key, tables[key])
             steps.append((sign * s, key, (a, b), (na, nb), K))
             prev_t = (tx, ty)
             a, b, f = na, nb, f1
@@ -353,14 +213,14 @@ class FastLevelCurve:
         if not closed:
             return (*walk, np.inf, np.zeros(2), F0, False)
         self._lo, self._t, self._h, self._y, self._F = walk
-        tan0 = np.array(self.pair.field(*a0))
+        tan0 = np.array(self.pair.walk_field(*a0))
 
         def closure(x):
-            return float(se2_wrap(self._dense(np.array([x]))[0] - a0) @ tan0)
+            return float(se2.wrap_mod(self._dense(np.array([x]))[0] - a0) @ tan0)
 
         end = t[-1] + h[-1]
         period = brentq(closure, t[-1], end, xtol=1e-15)
-        shift = np.round((self._dense(np.array([period]))[0] - a0) / (2 * np.pi)) * 2 * np.pi
+        shift = lift_shift(self._dense(np.array([period]))[0], a0)
         return (*walk, float(period), shift, F0, True)
 
     def _dense(self, s):
@@ -395,7 +255,7 @@ class FastLevelCurve:
         """Stance displacement from ``curve(s_start)`` to ``curve(s_end)``: ``(..., 3)``."""
         pts = self._raw(np.stack([np.asarray(s_start, float), np.asarray(s_end, float)]))
         feet = self.pair.project_feet(pts, self.F0)
-        return self.pair.displacement(tuple(f[0] for f in feet), tuple(f[1] for f in feet))
+        return feet_displacement(tuple(f[0] for f in feet), tuple(f[1] for f in feet))
 
     def recentred(self, s_new: float, reach=None) -> "FastLevelCurve":
         """The same closed curve with arc length measured from the point now at ``s_new``.
@@ -422,13 +282,8 @@ class FastLevelCurve:
         return bounds
 
 
-def se2_wrap(x):
-    """Wrap angles (arrays) to ``[-pi, pi)``."""
-    return (np.asarray(x, dtype=float) + np.pi) % (2 * np.pi) - np.pi
-
-
 def reference_and_curve(stance, near, F_level=None, reach=None):
-    r"""The reference shape of :func:`geogait.mechanics.flows.reference_point` and its level curve, fast.
+    r"""The reference shape of :func:`geogait.mechanics.contours.reference_point` and its level curve, fast.
 
     Parameters
     ----------
@@ -472,10 +327,5 @@ def reference_and_curve(stance, near, F_level=None, reach=None):
     def theta_at(x):
         return float(pair.theta_panel(curve(np.array([x])))[0])
 
-    # the library's finder's roots and errors (flows.reference_point)
-    roots = np.array(panel_zeros(stance, curve.F0, s, th, theta_at))
-    pts = curve(roots)
-    inside = in_window_zeros(stance, curve.F0, pts)
-    k = np.argmin(np.linalg.norm(se2_wrap(pts[inside] - near), axis=-1))
-    r = roots[inside][k]
-    return pts[inside][k], curve.recentred(r, reach)
+    r, a_star = select_zero(stance, curve.F0, s, th, theta_at, curve, near, se2.wrap_mod)
+    return a_star, curve.recentred(r, reach)

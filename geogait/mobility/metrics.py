@@ -32,7 +32,7 @@ The paper (Sec. V) says that for longer hind limbs the scaling input should scal
 ``(t0, tpi)`` by the limb-length ratio to keep a pure translation; ``pure_ratio`` against
 ``limb_ratio`` tests that (:func:`geogait.mobility.sweep.hind_limb_claim` over a sweep).  The reference
 shapes are the library's (:data:`geogait.gaits.subgaits.REFERENCE_NEAR`, the finder
-:func:`geogait.mechanics.flows.reference_point`); a body for which the finder fails raises its named
+:func:`geogait.mechanics.contours.reference_point`); a body for which the finder fails raises its named
 error.
 
 How the optima are found: the feasible inputs (stance paths inside the swing window, see
@@ -49,7 +49,7 @@ rounding of the rotation).
 
 Every displacement comes from the exact closed-form stance holonomy; the level curves are
 built by ``geogait.mechanics.walk`` (``method="fast"``, the default, 10-40 times faster to
-build) or by the library's :class:`~geogait.mechanics.flows.LevelCurve` (``method="library"``); both
+build) or by the library's :class:`~geogait.mechanics.levelcurve.LevelCurve` (``method="library"``); both
 agree to about ``1e-11``.
 
 A stance path that leaves the swing window is infeasible: inputs are searched only where both
@@ -566,7 +566,7 @@ def _pure_tpi(ev, k, strides):
     """
     lo, hi = ev.windows[k]
     t = np.asarray(strides, dtype=float)
-    pair = _fastcurve.PairWalk(ev.stances[k])
+    pair = ev.stances[k].kernel
 
     def theta(tpi):
         return ev.subgait(k, 1.0, 0.0, t0=t[:, None], tpi=tpi)[0][..., 2]
