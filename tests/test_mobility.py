@@ -1,4 +1,4 @@
-"""Tests of geogait.mobility.metrics (metrics of one body and one gait) and geogait.mechanics.walk.
+"""Tests of geogait.mobility.metrics (metrics of one body and one gait); the walk is in test_walk.py.
 
 Expected values come from the library's own evaluators (TwoBeatGait, the fields and the
 anisotropy of geogait.gaits.control that the book's chapters 06-07 show), from the ODE baseline,
@@ -14,9 +14,7 @@ import numpy as np
 import pytest
 
 import geogait as gg
-from geogait.mechanics import walk as fc
 from geogait.mobility import metrics as mb
-from geogait.gaits.subgaits import REFERENCE_NEAR
 
 BODIES = [mb.Body(1.0, 1.5, 0.0), mb.Body(0.7, 0.6, 0.3), mb.Body(1.8, 2.0, -0.4),
           mb.Body(0.5, 0.5, 0.5)]
@@ -174,44 +172,6 @@ def test_fast_method_agrees_with_the_library_level_curves(body, gait):
         assert np.all(np.abs(a[fin] - b[fin]) <= tol), (k, a, b)
 
 
-@pytest.mark.parametrize("body, gait", [(BODIES[0], "trot"), (BODIES[2], "trot"),
-                                        (BODIES[1], "bound"), (BODIES[3], "bound"),
-                                        (mb.Body(0.5, 2.0, math.pi / 6), "bound")])
-def test_fast_curve_and_finder_match_the_library(body, gait):
-    q = body.system()
-    for (kind, start, level_of), pair in zip(REFERENCE_NEAR[gait], gg.GAIT_PAIRS[gait]):
-        near = start if level_of is None else level_of  # as mobility.GaitEvaluator does
-        st = q.stance(*pair)
-        try:
-            a_lib = st.reference_point(near=near)
-        except gg.LevelSetError as e:
-            with pytest.raises(gg.LevelSetError) as fast:
-                fc.reference_and_curve(st, near)
-            assert str(fast.value) == str(e)                  # the same failure, same words
-            continue
-        a, c = fc.reference_and_curve(st, near)          # whole closed curve
-        lib = st.level_set(a_lib)
-        assert np.allclose(a, a_lib, atol=1e-10)
-        assert c.period == pytest.approx(lib.period, abs=1e-9)
-        assert np.allclose(c.window, lib.window, atol=1e-9, equal_nan=True)
-        s = np.linspace(-2.0, 2.0, 81)
-        assert np.abs(c(s) - lib(s)).max() < 1e-10
-        # the closed-form displacement of the fast curve, against the library's holonomy
-        z = c.displacement(s[:40], s[40:80])
-        assert np.abs(z - st.stance_displacement(lib(s[:40]), lib(s[40:80]), check=False)).max() \
-            < 1e-10
-
-
-def test_reach_limited_walk_matches_the_whole_curve():
-    st = mb.Body(1.0, 1.5, 0.0).system().stance(1, 3)
-    whole = fc.FastLevelCurve(st, (0.0, 0.0))
-    arc = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
-    assert not arc.closed and whole.closed
-    s = np.linspace(-1.6, 1.6, 65)
-    assert np.abs(arc(s) - whole(s)).max() < 1e-11
-    assert np.isnan(arc(np.array([2.5]))).all()            # beyond the walked arc
-
-
 def test_fast_subgait_matches_the_ode_on_a_longer_hind_leg_body():
     ev = mb.GaitEvaluator(mb.Body(1.0, 1.5, 0.2).system(), "trot")
     st, a_star = ev.stances[0], ev.alpha_star[0]
@@ -219,17 +179,6 @@ def test_fast_subgait_matches_the_ode_on_a_longer_hind_leg_body():
     s0, spi = gg.gaits.subgaits.stance_arc(0.7, -0.5)
     a0 = gg.flow(st, a_star, s0)
     assert np.abs(z - gg.integrate_stance(st, a0, spi - s0)[1]).max() < 1e-9
-
-
-def test_tight_loop_round_a_maximum_of_F_is_walked_fast():
-    # the trot's reference shape lies 0.02 from the maximum of F: a level loop 0.108 long
-    st = mb.Body(1.681792830507429, 0.5946035575013605, math.pi / 6).system().stance(1, 3)
-    c = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
-    s = np.array([-1.6, -0.05, 0.03, 0.7, 1.6])
-    assert np.abs(c(s) - gg.flow(st, [0.0, 0.0], s)).max() < 1e-9     # the library's ODE flow
-    whole = fc.FastLevelCurve(st, (0.0, 0.0))
-    assert whole.period < 0.2
-    assert np.allclose(c(s + whole.period), c(s), atol=1e-10)
 
 
 # ---------------------------------------------------------------- symmetries and the claim
@@ -341,28 +290,6 @@ def test_input_boxes_end_exactly_where_a_stance_path_leaves_the_window(t0, tpi):
                     continue
                 lo, hi = box
                 assert np.array_equal(ok, (u >= lo - 1e-12) & (u <= hi + 1e-12))
-
-
-def test_reach_limited_window_is_the_librarys():
-    st = mb.Body(hind_ratio=1.3, swing=0.5).system().stance(1, 3)
-    arc = fc.FastLevelCurve(st, (0.0, 0.0), reach=1.6)
-    assert not arc.closed
-    assert np.allclose(arc.window, st.level_set([0.0, 0.0]).window, atol=1e-10)
-
-
-def test_window_of_a_level_curve_that_wraps_the_torus():
-    # alpha_3 runs once round: curve(s + period) = curve(s) + (0, -2 pi).  The library's
-    # window searched the lower edge as the last exit before one period and ran past its
-    # samples (IndexError) on such curves; both windows must end where the path leaves.
-    st = mb.Body(0.5, 0.5, -math.pi / 6).system().stance(1, 3)
-    lib, fast = st.level_set([0.0, 0.0]), fc.FastLevelCurve(st, (0.0, 0.0))
-    assert np.allclose(lib._shift, [0.0, -2 * np.pi]) and np.allclose(fast._shift, lib._shift)
-    lo, hi = lib.window
-    assert -np.pi < lo < 0 < hi < np.pi
-    assert np.allclose(fast.window, lib.window, atol=1e-10)
-    for edge, sign in ((lo, -1), (hi, 1)):
-        assert st.in_window(lib(np.array([edge - sign * 1e-9]))).all()
-        assert not st.in_window(lib(np.array([edge + sign * 1e-6]))).any()
 
 
 def test_strict_dict_is_strict_json():

@@ -204,13 +204,6 @@ class PairGeometry:
         The paper states it in the text of Sec. II-B (unnumbered), from the Pfaffian of
         paper eq. 2.
 
-        Notes
-        -----
-        :math:`A = \omega_g^{+} \omega_\alpha`, the pseudoinverse of the 4x3 body block
-        times the 4x2 shape block of the Pfaffian.  For ``alpha_dot`` tangent to a level
-        set of ``F`` the constraint is consistent and ``xi = -A alpha_dot`` satisfies it
-        exactly.
-
         Examples
         --------
         >>> import geogait as gg
@@ -277,16 +270,6 @@ class PairGeometry:
         This is paper eq. 9.  Moving along ``+DeltaAlpha_F`` for arc length ``ds`` accrues
         ``dz ds``; moving against it accrues ``-dz ds`` (conventions C5).
 
-        Notes
-        -----
-        Symmetries, as measured for the four-bar in ``[-pi/2, pi/2]^2`` (pinned in
-        ``tests/test_stance.py``).  Under the swap ``alpha_1 <-> alpha_2`` the x- and
-        y-panels are even and the theta-panel odd, as the paper's Sec. II-C says.  Under
-        ``(alpha_1, alpha_2) -> (-alpha_2, -alpha_1)`` (reflection about ``alpha_1 = -alpha_2``)
-        the x-panel is even, as claimed, but the y-panel is *odd*, not even (only its
-        magnitude is symmetric), and the theta-panel is even.  For the quadruped,
-        ``panel_24(-alpha) = diag(-1, 1, -1) panel_13(alpha)``.
-
         Examples
         --------
         >>> import geogait as gg
@@ -332,7 +315,7 @@ class PairGeometry:
         r"""Exact body displacement of a stance from ``alpha_start`` to ``alpha_end``, closed form.
 
         Both feet stay pinned, so the body pose is a function of the shape alone
-        (holonomy): the body must carry the end-shape feet onto the start-shape feet.
+        (holonomy, :func:`geogait.mechanics.kernel.holonomy`; the book's API page states it).
 
         Parameters
         ----------
@@ -345,15 +328,6 @@ class PairGeometry:
         -------
         z : array, shape (..., 3)
             ``(x, y, theta)`` in the starting body frame, ``theta`` in ``(-pi, pi]``.
-
-        Notes
-        -----
-        With :math:`d(\alpha) = p_i - p_j`,
-        :math:`\theta = \arg d(\alpha_s) - \arg d(\alpha_e)` and
-        :math:`(x, y) = \bar p(\alpha_s) - R(\theta)\,\bar p(\alpha_e)`, where
-        :math:`\bar p` is the midpoint of the pinned feet.  This equals integrating
-        ``xi = -A alpha_dot`` along the level set (:func:`geogait.mechanics.flows.integrate_stance`)
-        as long as the body turns by less than pi, which holds inside the swing limits.
 
         Examples
         --------

@@ -1,27 +1,9 @@
 r"""A fast exact level curve of ``F`` and reference-shape finder for sweeps (private).
 
-:class:`geogait.mechanics.levelcurve.LevelCurve` and :func:`geogait.mechanics.contours.reference_point` are built for
-one system at a time: adaptive DOP853 with events at every step, saddle events from the
-critical points of ``F``, a 4001-sample window search.  A sweep over body geometry builds
-four of them per body, and there that build dominates.  This module computes the same
-objects in a few milliseconds:
-
-* :class:`FastLevelCurve` walks the level curve through a shape once with the 8th-order
-  Dormand-Prince method of :class:`scipy.integrate.DOP853` (its tableau, its 7th-order dense
-  output) at a fixed step ``h = 0.05`` (shortened where the curve bends), in plain floats.
-  A point at any arc length is that dense output projected back onto the level set by one
-  Newton step, as :class:`~geogait.mechanics.levelcurve.LevelCurve` projects its adaptive dense output.
-* :func:`reference_and_curve` finds the reference shape exactly as
-  :func:`~geogait.mechanics.contours.reference_point` does (the in-window zero of the theta-panel on the
-  level through ``near`` that is closest to ``near``) and returns the curve re-centred on it.
-
-Both agree with the library's objects to about ``1e-11`` (``tests/test_mobility.py``).
-Anything unusual -- an open level arc ending at singular shapes, a walk that passes close
-to a saddle (the tangent turns by more than about 25 degrees in one step, or the step would
-have to shrink below ``1e-7``), a walk that does not close within arc length 400, a
-singular ``near`` -- raises :class:`NeedsLibrary`, and the caller falls back to the
-library's own, slower objects.  When the finder finds no reference shape it raises the
-library's :class:`~geogait.errors.LevelSetError` itself.
+:class:`FastLevelCurve` walks a level curve with a fixed-step DOP853 in the kernel's walk
+arithmetic; :func:`reference_and_curve` finds the reference shape on it.  Both agree with
+the library's objects to about ``1e-11``; an unusual case raises :class:`NeedsLibrary` and
+the caller falls back to the library (the book's API page, "mechanics", tells more).
 
 >>> import geogait as gg
 >>> st = gg.rigid_quadruped().stance(1, 3)
