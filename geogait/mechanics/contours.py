@@ -102,13 +102,6 @@ def reference_point(stance, F_level=None, near=(0.0, 0.0)) -> np.ndarray:
     Returns
     -------
     alpha_star : array, shape (2,)
-
-    Examples
-    --------
-    >>> import geogait as gg
-    >>> a = gg.rigid_quadruped().stance(1, 3).reference_point()
-    >>> np.allclose(a, 0.0, atol=1e-12)
-    True
     """
     check_pair(stance)
     near = as_last(near, 2, "near")

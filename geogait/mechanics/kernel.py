@@ -1,7 +1,7 @@
 r"""Plain-float kernel of a stance pair: ``DeltaAlpha_F``, the pinned-feet frame, the holonomy.
 
 One home for the per-point arithmetic of a pair ``S_ij`` that the flows, the fast walk
-(:mod:`geogait.mechanics.walk`) and the schedule's kernels evaluate millions of times.  Two
+(``geogait.mechanics.walk``) and the schedule's kernels evaluate millions of times.  Two
 arithmetics are kept, each named, because the book's numbers depend on their last bits:
 
 * the *library's* (hips first, ``dx = hxi + Li ci - hxj - Lj cj``): :meth:`PairKernel.field1`,

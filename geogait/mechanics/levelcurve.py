@@ -2,7 +2,7 @@ r"""Level curves of ``F``: :class:`LevelCurve`, solved once and evaluated at any
 
 The curve protocol the gaits rely on: ``curve(s)`` at signed arc lengths from ``alpha0``,
 ``F0``, ``alpha0``, ``window``, ``closed``, ``period``, ``check_arc(s_a, s_b, what)``;
-the fast walk (:class:`geogait.mechanics.walk.FastLevelCurve`) follows it too.
+the fast walk (``geogait.mechanics.walk.FastLevelCurve``) follows it too.
 
 >>> import geogait as gg
 >>> c = gg.rigid_quadruped().stance(1, 3).level_set([0.0, 0.0])

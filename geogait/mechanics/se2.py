@@ -101,7 +101,7 @@ def unwind(x):
 def wrap_mod(x):
     """Wrap by the modulo, ``(x + pi) % 2 pi - pi``: ``[-pi, pi)``.
 
-    The convention of the fast level-curve walk (:mod:`geogait.mechanics.walk`), whose bits
+    The convention of the fast level-curve walk (``geogait.mechanics.walk``), whose bits
     depend on it.  A float stays a float, anything else is an array; no input checks.
 
     >>> wrap_mod(np.pi), wrap_mod(np.array([0.5, 7.0])).round(6)
