@@ -140,9 +140,9 @@ def audit_table(rows, published) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.audit_entries`.
+        :func:`geogait.audit.published.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.emulation.load_published` (for ``u2`` and the labels).
+        :func:`geogait.audit.published.load_published` (for ``u2`` and the labels).
 
     Returns
     -------
@@ -151,7 +151,7 @@ def audit_table(rows, published) -> str:
 
     Examples
     --------
-    >>> from geogait.audit import emulation as audit
+    >>> from geogait import audit
     >>> row = {"id": "composite_end_xy", "source": "steerable live script, figure 6",
     ...        "published": [19.74, 15.25], "emulated": [19.7416, 15.2467],
     ...        "emulated_default_tol": [19.7416, 15.2467], "exact": [19.15, 16.8802],
@@ -189,14 +189,14 @@ def unexplained(rows, published) -> list:
     """The published numbers the emulation does not reproduce to their last digit.
 
     A number is reproduced when the emulated value lies within half a unit of the reading's
-    last digit (:func:`geogait.audit.emulation.last_digit`), as in :func:`geogait.audit.emulation.verdict`.
+    last digit (:func:`geogait.audit.published.last_digit`), as in :func:`geogait.audit.published.verdict`.
 
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.audit_entries`.
+        :func:`geogait.audit.published.audit_entries`.
     published : list of dict
-        :func:`geogait.audit.emulation.load_published`.
+        :func:`geogait.audit.published.load_published`.
 
     Returns
     -------
@@ -265,7 +265,7 @@ def gait_comparison_table(rows) -> str:
     Parameters
     ----------
     rows : list of dict
-        :func:`geogait.audit.emulation.labelled_gait_comparison`.
+        :func:`geogait.audit.runs.labelled_gait_comparison`.
 
     Returns
     -------
@@ -316,7 +316,7 @@ def slide_readings(published) -> dict:
     Parameters
     ----------
     published : list of dict
-        :func:`geogait.audit.emulation.load_published`.
+        :func:`geogait.audit.published.load_published`.
 
     Returns
     -------
@@ -326,7 +326,7 @@ def slide_readings(published) -> dict:
 
     Examples
     --------
-    >>> from geogait.audit import emulation as audit
+    >>> from geogait import audit
     >>> u, v = slide_readings(audit.load_published())[1]
     >>> u.tolist(), v.tolist()
     ([-1.0, -0.5, 0.5, 1.0], [-0.7289, -0.8068, -0.8068, -0.7289])

@@ -23,24 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from geogait._io import atomic_write
+from geogait._json import plain
 from geogait.errors import ShapeInputError
 
 __all__ = ["Chapter", "write_numbers", "FigurePublisher", "SavedFiles", "compact_png",
            "run_it_yourself", "markdown_table", "fmt_zero", "fmt_radius"]
-
-def _plain(v):
-    if isinstance(v, dict):
-        return {str(k): _plain(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_plain(x) for x in v]
-    if isinstance(v, np.ndarray):
-        return _plain(v.tolist())
-    if isinstance(v, np.generic):
-        return v.item()
-    if isinstance(v, float) and not np.isfinite(v):
-        return None if np.isnan(v) else ("inf" if v > 0 else "-inf")
-    return v
-
 
 def write_numbers(out_dir, chapter: str, numbers: dict, *, smoke: bool) -> Path:
     """Write the numbers a chapter reports to ``<out_dir>/numbers/<chapter>.json``, atomically.
@@ -73,7 +60,7 @@ def write_numbers(out_dir, chapter: str, numbers: dict, *, smoke: bool) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     final = folder / f"{chapter}.json"
     doc = {"chapter": chapter, "geogait_version": __version__, "smoke": bool(smoke),
-           "numbers": _plain(numbers)}
+           "numbers": plain(numbers)}
     text = json.dumps(doc, indent=2, sort_keys=True)
     return atomic_write(final, lambda fh: fh.write(text.encode()))
 

@@ -172,7 +172,7 @@ AUDIT_KEYS = ("id", "published", "emulated", "emulated_default_tol", "exact", "v
 
 
 def cmd_audit(args) -> int:
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     n = len(audit.load_published(args.published))
     print(f"auditing {n} published readings (emulated, at ode45 tolerances, exact) ...",

@@ -70,7 +70,7 @@ def subgait_displacement(stance, alpha_star, u1, u2, t0=T0[0], tpi=T0[1], sigma=
     """Exact displacements ``z`` of many subgaits of one pair at once (the fast evaluator).
 
     The stance ends of :func:`stance_ends`, then the closed-form holonomy
-    (:meth:`~geogait.mechanics.stance.StancePair.stance_displacement`).
+    (:meth:`~geogait.mechanics.pair.PairGeometry.stance_displacement`).
 
     Parameters and errors as :func:`stance_ends`.
 
