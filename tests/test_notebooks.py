@@ -911,6 +911,19 @@ def test_08_slide_curve_symmetries(notebook_numbers):
     assert s["start_heading"] < 1e-9
 
 
+def test_08_readings_at_minus_u2_are_farther_than_at_plus_u2(notebook_numbers):
+    """The table compares each even-curve reading at +u2; the text gives the gap at -u2."""
+    from geogait.audit import emulation as audit
+
+    n = chapter(notebook_numbers, "08_reproduction_audit")
+    x_pub_1 = {e["id"]: e for e in audit.load_published()}["s13_slide_zx"]["value"][-1]
+    # two computations of the exact x at u2 = -1: the slide grid and a call at +-|u2|
+    assert abs(n["slide_x_gap_m1"] - abs(n["slide_x_m1_grid"] - x_pub_1)) < 1e-9
+    gaps = n["slide_signed_gaps"]
+    assert gaps["minus"] > 0.1 > gaps["plus"]
+    assert n["slide_x_gap_m1"] == gaps["minus"]  # the worst reading at -u2 is x at u2 = -1
+
+
 def test_08_unexplained_numbers_are_those_off_by_more_than_the_last_digit(notebook_numbers):
     from geogait.audit import emulation as audit
 
