@@ -1078,6 +1078,23 @@ def _wrapped(d):
     return d
 
 
+def test_10_small_strides_turn_ever_tighter(notebook_numbers):
+    """u = (a, -a, 2a, 2a): the turn grows like a^2 and the step like a^3, so r -> 0."""
+    import math
+
+    n = chapter(notebook_numbers, "10_planning")
+    big, small = (n["small_turns"][k] for k in ("0.1", "0.03"))
+    for t in (big, small):  # paper eq. 16 from the displacement itself
+        x, y, th = t["z"]
+        assert math.isclose(t["radius"], math.hypot(x, y) / (2 * math.sin(th / 2)), rel_tol=1e-9)
+    ratio = 0.1 / 0.03
+    assert math.log(big["z"][2] / small["z"][2], ratio) == pytest.approx(2, abs=0.05)
+    assert math.log(math.hypot(*big["z"][:2]) / math.hypot(*small["z"][:2]), ratio) == \
+        pytest.approx(3, abs=0.05)
+    assert small["radius"] < big["radius"] < 0.2
+    assert n["small_turn_radius_2"] == small["radius"]
+
+
 def test_10_default_schedule_is_small_and_accurate(notebook_numbers):
     import geogait as gg
 
