@@ -1006,6 +1006,24 @@ def test_06_speed_control_is_one_run_that_speeds_up_every_five_cycles(notebook_n
 # --- chapter 09: other gaits and other bodies (issue 12) ---
 
 
+def test_09_corrected_claims_stand_on_their_numbers(notebook_numbers):
+    """Chapter 09's wording, pinned: the pace never rotates at any instant (its theta-panel
+    is rounding noise along both stance paths); the needed t0/tpi at a limb ratio of 2 lies
+    strictly between no scaling and the limb ratio, and nearer 1 at half the stride; the best
+    bodies named 'on the edge' sit at an end of the ratio range 2^-1 .. 2."""
+    n = chapter(notebook_numbers, "09_gaits_and_bodies")
+    assert n["pace_panel_theta_max"] < 1e-12
+    assert n["pace_theta_max"] < 1e-12
+    assert 1.0 < n["claim_needed_at_2_lo"] < n["claim_needed_at_2_hi"] < 2.0
+    assert 0 < n["claim_exponent_half"] < n["claim_exponent"] < 1
+    for gait, word in (("trot", "trot"), ("bound", "bound")):
+        on = n["best_on_edge"][gait]
+        for name, key in (("aspect", "aspect"), ("hind_ratio", "hind")):
+            value = n[f"best_{word}_{key}"]
+            assert (name in on) == (min(abs(value - 0.5), abs(value - 2.0)) < 1e-12), (gait, name)
+    assert n["best_all_on_edge"] == all(len(v) == 3 for v in n["best_on_edge"].values())
+
+
 def test_09_gait_directions_at_forward_scaling(notebook_numbers):
     n = chapter(notebook_numbers, "09_gaits_and_bodies")
     assert n["trot_forward_y"] == pytest.approx(1.734284, abs=1e-6)  # README / chapter 04

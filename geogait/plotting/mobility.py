@@ -81,20 +81,28 @@ def metric_map(ax, doc, gait: str, values, *, k_angle: int, label: str, signed=F
     return out
 
 
-def claim_scatter(ax, doc, gait: str = "trot"):
+def claim_scatter(ax, doc, gait: str = "trot", by: str = "hip_angle"):
     """Needed ``t0 / tpi`` for a pure translation against the limb-length ratio, every cell.
 
-    One colour per hip angle, and the paper's claim ``needed = limb ratio`` as a dashed line.
+    One colour per value of the grid parameter ``by`` (``"hip_angle"`` or ``"aspect"``), and
+    the literal reading of the paper's claim, ``needed = limb ratio``, as a dashed line.
     """
+    if by not in ("hip_angle", "aspect"):
+        raise ValueError(f"by must be 'hip_angle' or 'aspect', not {by!r}")
     m = doc["gaits"][gait]["metrics"]
     need, limb = m["pure_ratio"][..., 0], m["limb_ratio"][..., 0]
+    axis = 2 if by == "hip_angle" else 0
+    values = doc["grid"][by]
+    step = max(1, len(values) // 5)  # at most about five colours
     arts = []
-    for k, ang in enumerate(doc["grid"]["hip_angle"]):
-        arts += ax.plot(limb[:, :, k].ravel(), need[:, :, k].ravel(), "o", ms=4, alpha=0.7,
-                        label=f"hip angle {ang:+.2f} rad")
+    for k in range(0, len(values), step):
+        sel = np.take(need, k, axis=axis), np.take(limb, k, axis=axis)
+        label = (f"hip angle {values[k]:+.2f} rad" if by == "hip_angle"
+                 else f"aspect {values[k]:.2g}")
+        arts += ax.plot(sel[1].ravel(), sel[0].ravel(), "o", ms=4, alpha=0.7, label=label)
     lo = np.nanmin(limb)
     hi = np.nanmax(limb)
-    arts += ax.plot([lo, hi], [lo, hi], "k--", lw=1.2, label="paper: needed = limb ratio")
+    arts += ax.plot([lo, hi], [lo, hi], "k--", lw=1.2, label="needed = limb ratio")
     arts += ax.plot([lo, hi], [1, 1], ":", color="0.4", lw=1.2, label="no scaling (ratio 1)")
     ax.set_xscale("log", base=2)
     ax.set_yscale("log", base=2)
