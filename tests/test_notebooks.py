@@ -913,6 +913,19 @@ def test_08_slide_curve_symmetries(notebook_numbers):
     assert s["start_heading"] < 1e-9
 
 
+def test_08_readings_at_minus_u2_are_farther_than_at_plus_u2(notebook_numbers):
+    """The table compares each even-curve reading at +u2; the text gives the gap at -u2."""
+    from geogait.audit import emulation as audit
+
+    n = chapter(notebook_numbers, "08_reproduction_audit")
+    x_pub_1 = {e["id"]: e for e in audit.load_published()}["s13_slide_zx"]["value"][-1]
+    # two computations of the exact x at u2 = -1: the slide grid and a call at +-|u2|
+    assert abs(n["slide_x_gap_m1"] - abs(n["slide_x_m1_grid"] - x_pub_1)) < 1e-9
+    gaps = n["slide_signed_gaps"]
+    assert gaps["minus"] > 0.1 > gaps["plus"]
+    assert n["slide_x_gap_m1"] == gaps["minus"]  # the worst reading at -u2 is x at u2 = -1
+
+
 def test_08_unexplained_numbers_are_those_off_by_more_than_the_last_digit(notebook_numbers):
     from geogait import audit
 
@@ -995,6 +1008,24 @@ def test_06_speed_control_is_one_run_that_speeds_up_every_five_cycles(notebook_n
 # --- chapter 09: other gaits and other bodies (issue 12) ---
 
 
+def test_09_corrected_claims_stand_on_their_numbers(notebook_numbers):
+    """Chapter 09's wording, pinned: the pace never rotates at any instant (its theta-panel
+    is rounding noise along both stance paths); the needed t0/tpi at a limb ratio of 2 lies
+    strictly between no scaling and the limb ratio, and nearer 1 at half the stride; the best
+    bodies named 'on the edge' sit at an end of the ratio range 2^-1 .. 2."""
+    n = chapter(notebook_numbers, "09_gaits_and_bodies")
+    assert n["pace_panel_theta_max"] < 1e-12
+    assert n["pace_theta_max"] < 1e-12
+    assert 1.0 < n["claim_needed_at_2_lo"] < n["claim_needed_at_2_hi"] < 2.0
+    assert 0 < n["claim_exponent_half"] < n["claim_exponent"] < 1
+    for gait, word in (("trot", "trot"), ("bound", "bound")):
+        on = n["best_on_edge"][gait]
+        for name, key in (("aspect", "aspect"), ("hind_ratio", "hind")):
+            value = n[f"best_{word}_{key}"]
+            assert (name in on) == (min(abs(value - 0.5), abs(value - 2.0)) < 1e-12), (gait, name)
+    assert n["best_all_on_edge"] == all(len(v) == 3 for v in n["best_on_edge"].values())
+
+
 def test_09_gait_directions_at_forward_scaling(notebook_numbers):
     n = chapter(notebook_numbers, "09_gaits_and_bodies")
     assert n["trot_forward_y"] == pytest.approx(1.734284, abs=1e-6)  # README / chapter 04
@@ -1065,6 +1096,23 @@ def _wrapped(d):
     d = np.array(d, float)
     d[..., 2] = (d[..., 2] + np.pi) % (2 * np.pi) - np.pi
     return d
+
+
+def test_10_small_strides_turn_ever_tighter(notebook_numbers):
+    """u = (a, -a, 2a, 2a): the turn grows like a^2 and the step like a^3, so r -> 0."""
+    import math
+
+    n = chapter(notebook_numbers, "10_planning")
+    big, small = (n["small_turns"][k] for k in ("0.1", "0.03"))
+    for t in (big, small):  # paper eq. 16 from the displacement itself
+        x, y, th = t["z"]
+        assert math.isclose(t["radius"], math.hypot(x, y) / (2 * math.sin(th / 2)), rel_tol=1e-9)
+    ratio = 0.1 / 0.03
+    assert math.log(big["z"][2] / small["z"][2], ratio) == pytest.approx(2, abs=0.05)
+    assert math.log(math.hypot(*big["z"][:2]) / math.hypot(*small["z"][:2]), ratio) == \
+        pytest.approx(3, abs=0.05)
+    assert small["radius"] < big["radius"] < 0.2
+    assert n["small_turn_radius_2"] == small["radius"]
 
 
 def test_10_default_schedule_is_small_and_accurate(notebook_numbers):
