@@ -915,7 +915,7 @@ def test_08_slide_curve_symmetries(notebook_numbers):
 
 def test_08_readings_at_minus_u2_are_farther_than_at_plus_u2(notebook_numbers):
     """The table compares each even-curve reading at +u2; the text gives the gap at -u2."""
-    from geogait.audit import emulation as audit
+    from geogait import audit
 
     n = chapter(notebook_numbers, "08_reproduction_audit")
     x_pub_1 = {e["id"]: e for e in audit.load_published()}["s13_slide_zx"]["value"][-1]

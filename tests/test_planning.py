@@ -17,8 +17,10 @@ import geogait.design as pl
 from geogait.mechanics import se2
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def rng():
+    """A fresh seeded generator per test: its draws do not depend on which tests ran first
+    (a module-wide one made the draws, and a local-minimum case, depend on xdist's split)."""
     return np.random.default_rng(1313)
 
 
@@ -386,3 +388,23 @@ def test_schedule_tables_are_the_evaluators_subgaits():
     U1, U2 = np.meshgrid(sched.grid, sched.grid, indexing="ij")
     ev = CycleEvaluator("bound")
     assert all(np.array_equal(sched.tables[k], ev.subgait(k, U1, U2)) for k in (0, 1))
+
+
+def _distance_to_polyline(p, dense):
+    """Brute force: the distance from the point ``p`` (2,) to every segment of ``dense``."""
+    a, b = dense[:-1, :2], dense[1:, :2]
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
+    return float(np.hypot(*(p - (a + t[:, None] * ab)).T).min())
+
+
+def test_cross_track_on_a_closed_path_is_the_distance_to_the_path_past_its_end():
+    """The closed-loop figure-eight ends a little past its start: the error of that last pose
+    is its distance to the path (which continues through the start), not the distance along
+    the track back to the path's last point."""
+    run = pl.follow("figure8", closed_loop=True)
+    last = run.poses[-1, :2]
+    to_path = _distance_to_polyline(last, run.path.dense)
+    to_end = float(np.hypot(*(last - run.path.dense[-1, :2])))
+    assert to_path < to_end  # it does overshoot
+    assert abs(abs(run.cross_track[-1]) - to_path) < 1e-12

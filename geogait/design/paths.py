@@ -167,7 +167,9 @@ def tracking_errors(path: ReferencePath, poses):
     cross_track : array, shape (N + 1,)
         Signed distance from each position to the dense reference polyline (positive to the
         left of the direction of travel), searched within 1.5 cycles of the pose's own
-        cycle (so that a figure-eight's crossing does not confuse the branches).
+        cycle (so that a figure-eight's crossing does not confuse the branches). On a closed
+        path (its dense ends coincide) the cycles wrap round: a pose that overshoots the end
+        is measured against the path's start, where it is, not along the track to the end.
     heading : array, shape (N + 1,)
         ``theta - theta_ref`` at that nearest point, wrapped to ``(-pi, pi]``.
     position : array, shape (N + 1,)
@@ -179,13 +181,24 @@ def tracking_errors(path: ReferencePath, poses):
     >>> ct, hd, pos = tracking_errors(p, [[0.1, 0, 0], [-0.2, 1.5, 0.1], [0, 2, 0]])
     >>> ct.round(12).tolist(), hd.round(12).tolist(), pos.round(6).tolist()
     ([-0.1, 0.2, 0.0], [0.0, 0.1, 0.0], [0.1, 0.538516, 0.0])
+
+    A closed square, and a last pose that overshoots its end by 0.3 along the first side:
+
+    >>> sq = ReferencePath.from_poses([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 0]])
+    >>> float(abs(tracking_errors(sq, [[0, 0, 0]] * 4 + [[0.3, 0.02, 0]])[0][-1]).round(12))
+    0.02
     """
     poses = as_last(poses, 3, "poses")
     D, cyc = path.dense, path.dense_cycle
     seg_a, seg_b = D[:-1], D[1:]
+    closed = bool(np.hypot(*(D[0, :2] - D[-1, :2])) <= 1e-9)
+    shifts = (0, -path.cycles, path.cycles) if closed else (0,)
     cross, head = np.empty(len(poses)), np.empty(len(poses))
     for k, g in enumerate(poses):
-        m = np.nonzero((cyc[1:] >= k - 1.5) & (cyc[:-1] <= k + 1.5))[0]
+        near = np.zeros(len(seg_a), bool)
+        for c in (k + d for d in shifts):  # the segments within 1.5 cycles of cycle k
+            near |= (cyc[1:] >= c - 1.5) & (cyc[:-1] <= c + 1.5)
+        m = np.nonzero(near)[0]
         a, b = seg_a[m], seg_b[m]
         ab = b[:, :2] - a[:, :2]
         L2 = np.einsum("ij,ij->i", ab, ab)
