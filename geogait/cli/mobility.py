@@ -108,7 +108,7 @@ def add_parsers(subparsers) -> None:
             help="mobility metrics of one body and one gait",
             description="Mobility metrics (geogait.mobility.metrics) of one sprawled quadruped "
             "and one two-beat gait: fastest forward, backward and sideways motion per cycle, "
-            "anisotropy, steering authority, tightest turning radius, pure-translation flow "
+            "anisotropy, steering authority, turning radius at full stride, pure-translation flow "
             "times. The body is the fiducial one unless --body changes its parameters.",
             json=True) as p:
         p.add_argument("--body", default="", metavar="KEY=VALUE,...",
