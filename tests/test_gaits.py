@@ -951,7 +951,7 @@ def test_every_gait_check_gives_the_one_message(call):
 
 
 def test_the_wraps_keep_their_conventions(rng):
-    from geogait.gaits.pairs import unwind, wrap_mod
+    from geogait.mechanics.se2 import unwind, wrap_mod
 
     x = rng.uniform(-20, 20, 2000)
     assert np.array_equal(unwind(x), x - 2 * np.pi * np.round(x / (2 * np.pi)))

@@ -25,7 +25,8 @@ from geogait.errors import InputRangeError, ShapeInputError, UnreachableError
 from geogait.gaits.model import GaitModel
 from geogait.design.schedule import Schedule
 from geogait.design.solver import SOLVE_TOL, effort, null_step, residual, solve_slsqp, solve_sqp
-from geogait.gaits.pairs import check_gait, unwind
+from geogait.gaits.pairs import check_gait
+from geogait.mechanics.se2 import unwind
 
 __all__ = [
     "GaitDesign", "design_gait", "solution_family", "nearest_reachable", "default_model",

@@ -16,7 +16,7 @@ from geogait.gaits.pairs import SIGMA, T0
 from geogait.gaits.evaluator import CycleEvaluator
 from geogait.mechanics import se2
 from geogait.design.inverse import default_model
-from geogait.gaits.pairs import wrap_mod
+from geogait.mechanics.se2 import wrap_mod
 
 __all__ = [
     "ReachableSet", "reachable_set", "reachable_extent"

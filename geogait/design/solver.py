@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from geogait._arrays import as_last
-from geogait.gaits.pairs import unwind
+from geogait.mechanics.se2 import unwind
 
 __all__ = [
     "null_step", "effort", "residual", "solve_sqp", "solve_slsqp", "SOLVE_TOL"

@@ -20,7 +20,7 @@ from geogait.errors import InputRangeError, ShapeInputError, UnknownNameError
 from geogait.mechanics import se2
 from geogait.gaits.evaluator import cycle_displacement, subgait_pair
 from geogait.gaits.model import fiducial_model
-from geogait.gaits.pairs import unwind
+from geogait.mechanics.se2 import unwind
 
 __all__ = [
     "Field", "input_grid", "scaling_field", "sliding_field", "separable_field",

@@ -12,7 +12,7 @@ closed-form holonomy with its derivatives, for one input in microseconds; see
 from __future__ import annotations
 
 import functools
-from math import atan2, cos, hypot, sin
+from math import cos, sin
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
@@ -30,7 +30,9 @@ except ImportError:  # pragma: no cover - another scipy: the public call does th
     _evaluate_spline = None
 
 from geogait.gaits.evaluator import CycleEvaluator
-from geogait.gaits.pairs import SIGMA, T0, unwind
+from geogait.gaits.pairs import SIGMA, T0
+from geogait.mechanics.kernel import holonomy1
+from geogait.mechanics.se2 import unwind
 
 __all__ = [
     "GaitModel", "compose_jacobian", "compose_jacobian1", "check_u", "fiducial_model",
@@ -117,34 +119,13 @@ class _PairKernel:
     def __init__(self, stance, curve, s):
         self.spline = make_interp_spline(s, curve(s), k=5)
         self.legs = tuple((*leg.hip, leg.length) for leg in stance.legs)
+        #: ``(mx, my, psi, dmx, dmy, dpsi)`` at a shape: the mechanics kernel's plain-float frame
+        self.frame = stance.kernel.frame1
         self.F0 = float(curve.F0)
         mid = 0.5 * (s[1:] + s[:-1])
         self.fit_error = float(np.abs(self.spline(mid) - curve(mid)).max())
         if self.fit_error > _FIT_TOL:  # pragma: no cover - a guard, not a code path
             raise RuntimeError(f"level-curve spline of {stance.name} deviates by {self.fit_error}")
-
-    def frame(self, ai, aj):
-        r"""Pinned-feet frame ``K = (m, psi)`` at a shape on the curve, and its arc-length rate.
-
-        Returns ``(mx, my, psi, dmx, dmy, dpsi)``: the midpoint of the pinned feet and the
-        direction of ``d = p_i - p_j`` in the body frame, and their derivatives along the unit
-        flow :math:`\Delta\alpha_F` (the curve's tangent).
-        """
-        (hxi, hyi, phi, li), (hxj, hyj, phj, lj) = self.legs
-        ci, si, cj, sj = cos(phi + ai), sin(phi + ai), cos(phj + aj), sin(phj + aj)
-        dx = hxi + li * ci - hxj - lj * cj
-        dy = hyi + li * si - hyj - lj * sj
-        gi = 2.0 * li * (dy * ci - dx * si)  # dF/dalpha_i = 2 d . L_i (-sin, cos)_i
-        gj = -2.0 * lj * (dy * cj - dx * sj)
-        ng = hypot(gi, gj)
-        ti, tj = gj / ng, -gi / ng  # DeltaAlpha_F: grad F rotated clockwise, unit length
-        mx = 0.5 * (hxi + hxj + li * ci + lj * cj)
-        my = 0.5 * (hyi + hyj + li * si + lj * sj)
-        dmx = -0.5 * (li * si * ti + lj * sj * tj)
-        dmy = 0.5 * (li * ci * ti + lj * cj * tj)
-        ddx, ddy = -li * si * ti + lj * sj * tj, li * ci * ti - lj * cj * tj
-        dpsi = (dx * ddy - dy * ddx) / (dx * dx + dy * dy)
-        return mx, my, atan2(dy, dx), dmx, dmy, dpsi
 
     def frames(self, a):
         """:meth:`frame` without derivatives for many shapes ``a (..., 2)``: ``m (..., 2)``, ``psi (...)``."""
@@ -154,21 +135,6 @@ class _PairKernel:
         pjx, pjy = hxj + lj * np.cos(aj), hyj + lj * np.sin(aj)
         m = np.stack([0.5 * (pix + pjx), 0.5 * (piy + pjy)], -1)
         return m, np.arctan2(piy - pjy, pix - pjx)
-
-
-def _subgait_from_frames(f0, f1, t0, tpi, sigma):
-    """Subgait displacement ``K0 K1^-1`` and its ``(u1, u2)`` derivatives from two frames."""
-    mx0, my0, psi0, dmx0, dmy0, d0 = f0[:6]
-    mx1, my1, psi1, dmx1, dmy1, d1 = f1[:6]
-    th = psi0 - psi1
-    th = unwind(th)
-    c, s = cos(th), sin(th)
-    rx, ry = c * mx1 - s * my1, s * mx1 + c * my1
-    z = (mx0 - rx, my0 - ry, th)
-    zs0 = (dmx0 + d0 * ry, dmy0 - d0 * rx, d0)
-    zs1 = (-d1 * ry - (c * dmx1 - s * dmy1), d1 * rx - (s * dmx1 + c * dmy1), -d1)
-    jac = [(t0 * a - tpi * b, sigma * (a + b)) for a, b in zip(zs0, zs1)]
-    return z, jac
 
 
 def compose_jacobian1(za, ja, zb, jb):
@@ -265,7 +231,7 @@ class GaitModel(CycleEvaluator):
         ker = self._pairs[k]
         s = np.array([u1 * self.t0 + self.sigma * u2, -u1 * self.tpi + self.sigma * u2])
         a0, a1 = ker.spline(s).tolist()
-        z, jac = _subgait_from_frames(ker.frame(*a0), ker.frame(*a1), self.t0, self.tpi,
+        z, jac = holonomy1(ker.frame(*a0), ker.frame(*a1), self.t0, self.tpi,
                                       self.sigma)
         return np.array(z), np.array(jac)
 
@@ -288,8 +254,8 @@ class GaitModel(CycleEvaluator):
         else:
             r = _evaluate_spline(*self._spline_tck, s, 0, True).tolist()
         ka, kb = self._pairs
-        za, ja = _subgait_from_frames(ka.frame(*r[0][:2]), ka.frame(*r[1][:2]), t0, tpi, sg)
-        zb, jb = _subgait_from_frames(kb.frame(*r[2][2:]), kb.frame(*r[3][2:]), t0, tpi, sg)
+        za, ja = holonomy1(ka.frame(*r[0][:2]), ka.frame(*r[1][:2]), t0, tpi, sg)
+        zb, jb = holonomy1(kb.frame(*r[2][2:]), kb.frame(*r[3][2:]), t0, tpi, sg)
         return compose_jacobian1(za, ja, zb, jb)
 
     def jacobian(self, u):

@@ -10,7 +10,6 @@ design, mobility and audit).
 
 from __future__ import annotations
 
-from math import pi
 from typing import NamedTuple
 
 import numpy as np
@@ -21,8 +20,7 @@ from geogait.mechanics.systems import rigid_quadruped
 
 __all__ = [
     "GAIT_PAIRS", "SIGMA", "T0", "REFERENCE_NEAR", "GaitParts", "check_gait", "resolve_gait",
-    "default_reference", "check_inputs", "stance_arc", "broadcast_inputs", "check_stance",
-    "unwind", "wrap_mod"
+    "default_reference", "check_inputs", "stance_arc", "broadcast_inputs", "check_stance"
 ]
 
 #: The stance pairs of each two-beat gait, first and second (conventions C3).
@@ -185,27 +183,3 @@ def check_stance(stance) -> None:
         raise ShapeInputError(
             f"stance must be a StancePair (e.g. system.stance(1, 3)); got {type(stance).__name__}"
         )
-
-
-
-def unwind(x):  # issue17: adopt se2.unwind
-    """Angle ``x - 2 pi round(x / 2 pi)`` (round half to even), for a float or an array.
-
-    The round convention of the exact model and the solver; equals :func:`geogait.mechanics.se2.wrap`
-    up to rounding for ``|x| < pi``.
-
-    >>> unwind(3 * np.pi / 2) == -np.pi / 2
-    True
-    """
-    if isinstance(x, float):
-        return x - 2 * pi * round(x / (2 * pi))
-    return x - 2 * np.pi * np.round(x / (2 * np.pi))
-
-
-def wrap_mod(x):  # issue17: adopt se2.wrap_mod
-    """Angle ``(x + pi) % 2 pi - pi`` in ``[-pi, pi)`` (the mod convention), elementwise.
-
-    >>> float(wrap_mod(np.pi))
-    -3.141592653589793
-    """
-    return (x + np.pi) % (2 * np.pi) - np.pi
