@@ -16,7 +16,7 @@ from geogait.audit.emulation import (
     reference_shape,
 )
 from geogait.errors import UnknownNameError
-from geogait.gaits import labelled_gaits
+from geogait.gaits import check_gait, labelled_gaits
 from geogait.gaits import (
     GAIT_PAIRS,
     TwoBeatGait,
@@ -41,11 +41,7 @@ BOOKKEEPINGS = ("exact", "emulated", "sum")
 
 def _gait_parts(rec, system):
     name = rec.get("gait", "trot")
-    # issue17: adopt gaits resolver (the audit's one copy; mobility.evaluator.check_gait's
-    # message, which the layers keep out of reach of this sibling package)
-    if name not in GAIT_PAIRS:
-        raise UnknownNameError(f"unknown gait {name!r} in record {rec!r}; choose one of "
-                               f"{', '.join(sorted(GAIT_PAIRS))}")
+    check_gait(name, f" in record {rec!r}")
     system = rigid_quadruped() if system is None else system
     stances = [system.stance(*p) for p in GAIT_PAIRS[name]]
     return system, stances, default_reference(name, stances)

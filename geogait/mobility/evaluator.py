@@ -9,31 +9,16 @@ from __future__ import annotations
 import numpy as np
 
 from geogait._arrays import finite
-from geogait.errors import InputRangeError, UnknownNameError
-from geogait.gaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, stance_arc
+from geogait.errors import InputRangeError
+from geogait.gaits import GAIT_PAIRS, REFERENCE_NEAR, SIGMA, T0, check_gait, stance_arc
 from geogait.mechanics import se2, walk
 
-__all__ = ["GaitEvaluator", "feasible_box", "check_gait", "METHODS", "EDGE"]
+__all__ = ["GaitEvaluator", "feasible_box", "METHODS", "EDGE"]
 
 #: Level-curve builders: the fast walk, or the library's LevelCurve / reference_point.
 METHODS = ("fast", "library")
 #: Tolerance on the window edges, as :meth:`~geogait.mechanics.flows.LevelCurve.check_arc`.
 EDGE = 1e-12
-
-
-def check_gait(gait, where: str = "") -> str:
-    """``gait`` if it is a two-beat gait, else :class:`~geogait.errors.UnknownNameError`.
-
-    ``where`` (e.g. ``" in the grid"``) follows the name in the message.
-
-    >>> check_gait("pace")
-    'pace'
-    """
-    # issue17: adopt gaits resolver
-    if gait not in GAIT_PAIRS:
-        raise UnknownNameError(
-            f"unknown gait {gait!r}{where}; choose one of {', '.join(sorted(GAIT_PAIRS))}")
-    return gait
 
 
 def feasible_box(window, t0, tpi, sigma, u1=None, u2=None):

@@ -68,7 +68,8 @@ from geogait.errors import InputRangeError
 from geogait.gaits import SIGMA, T0, turning_radius
 from geogait.mechanics.systems import System
 from geogait.mobility.body import Body
-from geogait.mobility.evaluator import EDGE, METHODS, GaitEvaluator, check_gait
+from geogait.gaits.pairs import check_gait
+from geogait.mobility.evaluator import EDGE, METHODS, GaitEvaluator
 from geogait.mobility.extremes import Objective, grid_zoom_maximise, square
 from geogait.tolerances import ROTATION_ZERO, TRANSLATION_ZERO
 

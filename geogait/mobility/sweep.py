@@ -26,7 +26,7 @@ import numpy as np
 from geogait._io import atomic_write
 from geogait.errors import DataFileError, GeogaitError, InputRangeError
 from geogait.mobility.body import RANGES, Body
-from geogait.mobility.evaluator import check_gait
+from geogait.gaits.pairs import check_gait
 from geogait.mobility.metrics import RADII, check_settings, metrics, plain
 
 __all__ = [
