@@ -3,7 +3,7 @@
 
 In one process this script measures
 
-* **one body**: :func:`geogait.mobility.metrics` with the fast level-curve walk
+* **one body**: :func:`geogait.mobility.metrics.metrics` with the fast level-curve walk
   (``method="fast"``), on a sample of bodies of the default sweep grid (every 20th value of
   each ratio, every other hip angle), trot and bound, in CPU seconds per body;
 * **baselines**, on the same bodies: the same metrics on the library's own level curves

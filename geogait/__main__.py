@@ -1,4 +1,4 @@
-"""Entry point of ``python -m geogait`` (see :mod:`geogait.cli.main`)."""
+"""Entry point of ``python -m geogait`` (see ``geogait.cli.main``)."""
 
 import sys
 

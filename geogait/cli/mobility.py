@@ -1,4 +1,4 @@
-"""The ``mobility`` (:func:`geogait.mobility.metrics`) and ``sweep``
+"""The ``mobility`` (:func:`geogait.mobility.metrics.metrics`) and ``sweep``
 (:func:`geogait.mobility.sweep.sweep`; rerun it to resume) sub-commands; each handler
 returns the exit status or raises, and :func:`geogait.cli.main.main` reports the error.
 

@@ -118,7 +118,7 @@ def cmd_schedule(args) -> int:
 
 # --------------------------------------------------------------------------- inverse
 def inverse_report(design) -> dict:
-    """The ``inverse`` command's JSON object from an :class:`~geogait.design.planning.InverseDesign`.
+    """The ``inverse`` command's JSON object from an :class:`~geogait.design.inverse.GaitDesign`.
 
     ``u1``, ``u2`` (each a pair: the first and the second subgait's input, 13 and 24 for
     the trot), ``z`` -- the *exact* displacement per cycle of those inputs (the fast

@@ -108,7 +108,7 @@ def compose_jacobian(za, ja, zb, jb):
 class _PairKernel:
     """One stance pair's level curve through ``alpha*`` and its pinned-feet frame, fast.
 
-    The library's :class:`~geogait.mechanics.flows.LevelCurve` (DOP853 at 1e-12, projected onto the
+    The library's :class:`~geogait.mechanics.levelcurve.LevelCurve` (DOP853 at 1e-12, projected onto the
     level set) is sampled once at arc-length spacing ``_FIT_STEP`` over the arc lengths that
     inputs in ``[-1, 1]`` reach and interpolated by a quintic spline.  ``fit_error`` is the
     largest deviation from the library's curve at the midpoints between the samples (about

@@ -31,7 +31,7 @@ SIGMA = 0.4
 T0 = (0.8, 0.8)
 #: Default reference shapes of each gait's two pairs, ``("zero_theta", start, level_of)``: the
 #: theta-panel zero nearest ``start`` on the level of F through ``level_of`` (through ``start``
-#: when None), found by :func:`geogait.mechanics.flows.reference_point` (why: :doc:`/api_gaits`).
+#: when None), found by :func:`geogait.mechanics.contours.reference_point` (why: :doc:`/api_gaits`).
 REFERENCE_NEAR = {
     "trot": (("zero_theta", (0.0, 0.0), None), ("zero_theta", (0.0, 0.0), None)),
     "bound": (("zero_theta", (-0.8, -0.2), (-0.5, -0.5)),

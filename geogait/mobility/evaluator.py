@@ -17,7 +17,7 @@ __all__ = ["GaitEvaluator", "feasible_box", "METHODS", "EDGE"]
 
 #: Level-curve builders: the fast walk, or the library's LevelCurve / reference_point.
 METHODS = ("fast", "library")
-#: Tolerance on the window edges, as :meth:`~geogait.mechanics.flows.LevelCurve.check_arc`.
+#: Tolerance on the window edges, as :meth:`~geogait.mechanics.levelcurve.LevelCurve.check_arc`.
 EDGE = 1e-12
 
 

@@ -1,54 +1,5 @@
 r"""Mobility metrics: what one body can do with one two-beat gait (pure).
 
-metric                    definition (per gait cycle, exact group product ``z = z_a * z_b``)
-========================  ===================================================================
-``forward``               largest ``z_y`` over the scaling square ``(u1_a, u1_b)``, slides 0
-``backward``              largest ``-z_y`` there
-``right``, ``left``       largest ``z_x`` and ``-z_x`` there (sideways)
-``anisotropy``            on each circle of gains ``u1 = a (cos delta, sin delta)`` (paper eq. 15),
-                          ``max |z_y| / max |z_x|`` over ``delta`` (chapter 06's ratio)
-``steer_left/right``      largest ``z_theta`` and ``-z_theta`` over the sliding square
-                          ``(u2_a, u2_b)`` at the forward scaling ``u1 = (1, 1)``
-``steering_authority``    the larger of the two: the largest turn per cycle
-``turning_radius``        the signed paper eq. 16 radius of smallest magnitude over that square
-``z_forward``             ``z`` of the forward gait ``u1 = (1, 1)``, slides 0
-``theta_equal``           per subgait, its turn at ``u1 = 1, u2 = 0`` with the given
-                          ``(t0, tpi)``
-``pure_tpi``              per subgait, the ``tpi`` that makes that turn exactly 0 with ``t0``
-                          fixed; ``pure_ratio = t0 / pure_tpi`` (``pure_ratio_half``: the same
-                          at half the stride)
-``limb_ratio``            per subgait ``S_ij``, ``L_j / L_i`` (hind over front for the trot)
-``theta_claim``           per subgait, its turn with the paper's ``t0 / tpi = limb_ratio``
-``z_forward_pure``        ``z_forward`` with each subgait's ``pure_tpi``
-========================  ===================================================================
-
-The paper (Sec. V) says that for longer hind limbs the scaling input should scale
-``(t0, tpi)`` by the limb-length ratio to keep a pure translation; ``pure_ratio`` against
-``limb_ratio`` tests that (:func:`geogait.mobility.sweep.hind_limb_claim` over a sweep).  The reference
-shapes are the library's (:data:`geogait.gaits.pairs.REFERENCE_NEAR`, the finder
-:func:`geogait.mechanics.contours.reference_point`); a body for which the finder fails raises its named
-error.
-
-How the optima are found: the feasible inputs (stance paths inside the swing window, see
-below) form a box in each searched square, because each stance end is a linear function of
-the inputs (paper eq. 13-14).  A ``grid x grid`` search over that box (41 x 41 by default; 360
-samples on a circle) picks the best point (and any other sampled local maximum within 1 % of
-the samples' range of it), and five levels of zooming (a 17 x 17 grid spanning one previous
-grid step each side, eight-fold finer each level, clipped to the box) refine it to an input
-step of about ``1.5e-6`` (41-point grid): a smooth interior optimum is then exact to about
-``1e-12``, an optimum on the box boundary exactly.  A separate local optimum that the grid
-under-samples by more than that 1 % could still be missed.  The flow times are roots found
-by Newton's method inside a sign-change bracket, to about ``1e-13`` in arc length (the
-rounding of the rotation).
-
-Every displacement comes from the exact closed-form stance holonomy; the level curves are
-built by ``geogait.mechanics.walk`` (``method="fast"``, the default, 10-40 times faster to
-build) or by the library's :class:`~geogait.mechanics.levelcurve.LevelCurve` (``method="library"``); both
-agree to about ``1e-11``.
-
-A stance path that leaves the swing window is infeasible: inputs are searched only where both
-stance paths fit.  When no input of a square (or no full circle) fits, its metrics are NaN.
-=======
 The definitions, the search and its accuracy: the book's API page (Other bodies).
 
 >>> m = metrics(gait="trot")

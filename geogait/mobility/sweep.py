@@ -36,7 +36,7 @@ __all__ = [
 
 SCHEMA, VERSION = "geogait.sweep", 1
 CELL_SCHEMA = "geogait.mobility.sweep-cell"
-#: Settings passed to :func:`geogait.mobility.metrics` for every cell.
+#: Settings passed to :func:`geogait.mobility.metrics.metrics` for every cell.
 DEFAULT_SETTINGS = {
     "t0": 0.8, "tpi": 0.8, "sigma": 0.4, "grid": 41, "radii": list(RADII), "n_delta": 360,
     "u1_steer": [1.0, 1.0], "method": "fast",
@@ -160,7 +160,7 @@ def run_cell(gait: str, aspect: float, hind_ratio: float, hip_angle: float, sett
         The :class:`~geogait.mobility.body.Body` parameters (the other body parameters at their
         defaults).
     settings : dict, optional
-        Keyword arguments of :func:`~geogait.mobility.metrics` (:data:`DEFAULT_SETTINGS`).
+        Keyword arguments of :func:`~geogait.mobility.metrics.metrics` (:data:`DEFAULT_SETTINGS`).
 
     Returns
     -------

@@ -369,7 +369,7 @@ TRACKING = {"cross_track": (214, 39, 40), "heading": (31, 119, 180)}
 def log_following(rec, following, n_per_cycle: int) -> None:
     """A path-following run: the reference path and targets, planned and executed cycle ends.
 
-    ``following`` is a :class:`~geogait.design.planning.FollowResult` whose cycle ``k`` spans the
+    ``following`` is a :class:`~geogait.design.following.FollowResult` whose cycle ``k`` spans the
     samples ``k * n_per_cycle ... (k + 1) * n_per_cycle``.  Everything temporal is logged at
     the cycle ends only (step ``k * n_per_cycle``, cycle ``k``): the plan for cycle ``k`` is
     made at its start, so its planned end appears then; the executed pose ``k`` when the

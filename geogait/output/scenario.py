@@ -40,7 +40,7 @@ class Scenario:
     figure : str
         The paper panel, e.g. ``"Fig. 4b"`` (``""`` for a custom gait).
     gaits : list of (gait, cycles)
-        The gaits run in sequence (a :class:`~geogait.gaits.subgaits.TwoBeatGait`, or a
+        The gaits run in sequence (a :class:`~geogait.gaits.twobeat.TwoBeatGait`, or a
         :class:`~geogait.gaits.subgaits.Subgait` for the four-bar).
     following : FollowResult, optional
         For a path-following run (:func:`~geogait.output.scenarios.path_following`): the planner's result, whose
@@ -70,7 +70,7 @@ class Scenario:
         >>> (sc.displacement().round(6) + 0.0).tolist()
         [0.0, 8.671421, 0.0]
 
-        A path-following run (``following``, a :class:`~geogait.design.planning.FollowResult`)
+        A path-following run (``following``, a :class:`~geogait.design.following.FollowResult`)
         slips every cycle, so there it is the executed net displacement, from the first to
         the last cycle-end pose.
         """

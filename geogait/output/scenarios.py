@@ -195,7 +195,7 @@ def direction_control(
 def steering_composite(smoke: bool = False, n_per_cycle: int | None = None) -> Scenario:
     """The Fig. 6f composite: labelled gaits 4-15, three cycles each (100 samples per cycle).
 
-    Built by :func:`geogait.gaits.control.labelled_run`.
+    Built by :func:`geogait.gaits.labelled.labelled_run`.
 
     >>> sc = steering_composite(smoke=True)
     >>> len(sc.gaits), sc.params["labels"][0], sc.params["labels"][-1]
@@ -246,11 +246,11 @@ def path_following(smoke: bool = False, path: str = "figure8", closed_loop: bool
                    model: str = "schedule", n_per_cycle: int | None = None) -> Scenario:
     """A receding-horizon path-following run against a slipping robot (issue 13).
 
-    :func:`geogait.design.planning.follow` plans one gait per cycle towards the next reference pose
+    :func:`geogait.design.following.follow` plans one gait per cycle towards the next reference pose
     of the named path (``figure8`` by default), in closed loop (the planner sees the measured
     pose) or open loop, against a robot whose every cycle slips (seeded
-    :class:`~geogait.design.planning.SlipModel`; ``slip=False`` for none).  The trajectory is
-    :meth:`~geogait.design.planning.FollowResult.trajectory` (the planned gaits, slipped); the
+    :class:`~geogait.design.following.SlipModel`; ``slip=False`` for none).  The trajectory is
+    :meth:`~geogait.design.following.FollowResult.trajectory` (the planned gaits, slipped); the
     result rides along as ``following``.  ``smoke`` only lowers the samples per cycle: the
     plan is the same.
 
