@@ -1113,6 +1113,14 @@ def test_10_small_strides_turn_ever_tighter(notebook_numbers):
         pytest.approx(3, abs=0.05)
     assert small["radius"] < big["radius"] < 0.2
     assert n["small_turn_radius_2"] == small["radius"]
+    import numpy as np
+
+    curve = n["radius_against_amplitude"]  # the figure: r falls with a, about like a itself
+    amp, rad = np.asarray(curve["a"]), np.asarray(curve["radius"])
+    assert np.all(np.diff(rad) > 0)
+    small_a = amp < 0.05
+    slope = np.polyfit(np.log(amp[small_a]), np.log(rad[small_a]), 1)[0]
+    assert slope == pytest.approx(1.0, abs=0.05)
 
 
 def test_10_default_schedule_is_small_and_accurate(notebook_numbers):
