@@ -28,9 +28,11 @@ parts:
       - file: api
         sections:
           - file: api_mechanics
+          - file: api_curves
           - file: api_gaits
           - file: api_planning
           - file: api_bodies
+          - file: api_audit
           - file: api_scenarios
           - file: api_output
           - file: api_plotting

@@ -1,6 +1,6 @@
 r"""The authors' bookkeeping of one subgait (conventions C8), emulated on exact integration.
 
-The recipe, its three numbers and why they differ: the book's API page (Audit and scenarios).
+The recipe, its three numbers and why they differ: the book's API page (The reproduction audit).
 
 >>> import geogait as gg
 >>> s13 = gg.rigid_quadruped().stance(1, 3)
