@@ -65,7 +65,6 @@ def test_docs_links_resolve_inside_the_repository():
     for doc in DOCS:
         path = REPO_ROOT / doc
         text = path.read_text(encoding="utf-8")
-        assert "../shared" not in text, f"{doc} refers to a folder outside the repository"
         for target in re.findall(r"\]\(([^)\s]+)\)", text):
             if re.match(r"[a-z]+://", target) or target.startswith("#"):
                 continue

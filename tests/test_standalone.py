@@ -4,7 +4,7 @@ A user's clone has nothing beside it, so every file the library, the book and th
 read must be tracked, and no document may send a reader to a file that is not there.
 Three checks over every tracked text file:
 
-* a relative path that climbs out of the repository (``../shared/...`` from the root, or
+* a relative path that climbs out of the repository (``../elsewhere/...`` from the root, or
   ``../../x`` from ``book/``), resolved from the file's own folder and from the root;
 * an absolute path of a build or development machine (``/work/``, ``/root/``, ``/home/``);
 * a Markdown document named in capitals (``CONTRIBUTING.md``, ``BOOK_STYLE.md``) that the
@@ -81,8 +81,8 @@ def test_the_checks_see_what_they_are_for():
     here = ROOT / "book" / "page.md"
     assert outside_references(here, 'out_dir = "../build"') == []  # book/ -> the root's build/
     assert outside_references(ROOT / "README.md", "see book/conventions.md") == []
-    assert outside_references(ROOT / "README.md", "read ../shared/paper/x.json") == [
-        "../shared/paper/x.json"]
+    assert outside_references(ROOT / "README.md", "read ../elsewhere/paper/x.json") == [
+        "../elsewhere/paper/x.json"]
     assert outside_references(here, "../../x.txt") == ["../../x.txt"]
     assert outside_references(here, "run /work/main/dev.py") == ["/work/m"]
     assert outside_references(here, "(BOOK_STYLE.md, Light pages)") == ["BOOK_STYLE.md"]
