@@ -93,9 +93,8 @@ def claim_scatter(ax, doc, gait: str = "trot", by: str = "hip_angle"):
     need, limb = m["pure_ratio"][..., 0], m["limb_ratio"][..., 0]
     axis = 2 if by == "hip_angle" else 0
     values = doc["grid"][by]
-    step = max(1, len(values) // 5)  # at most about five colours
     arts = []
-    for k in range(0, len(values), step):
+    for k in np.unique(np.linspace(0, len(values) - 1, min(len(values), 5)).round().astype(int)):
         sel = np.take(need, k, axis=axis), np.take(limb, k, axis=axis)
         label = (f"hip angle {values[k]:+.2f} rad" if by == "hip_angle"
                  else f"aspect {values[k]:.2g}")
@@ -108,5 +107,5 @@ def claim_scatter(ax, doc, gait: str = "trot", by: str = "hip_angle"):
     ax.set_yscale("log", base=2)
     ax.set_xlabel("limb-length ratio $L_3 / L_1$")
     ax.set_ylabel(r"needed $t_0 / t_\pi$ (S13)")
-    ax.legend(fontsize=10)
+    ax.legend(fontsize=10, loc="upper left")  # the data lie below the diagonal there
     return arts
